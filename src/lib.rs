@@ -1,0 +1,11 @@
+//! sphflume: a 2D weakly-compressible SPH numerical wave flume after Zheng, Wang, Zhang & Liu (2012), built as a
+//! co-simulation component. Layers, each using only those above it:
+//! - [`sph`]: the physics core (no I/O, no clocks; `Flume::advance_to(t)` lands exactly on `t`);
+//! - [`scene`]: typed scene files, validated once into the core's types;
+//! - [`run`]: driving a flume to an end time with outputs (CSV, summary) and progress, for the CLI;
+//! - [`bench`]: throughput measurements.
+
+pub mod bench;
+pub mod run;
+pub mod scene;
+pub mod sph;

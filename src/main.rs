@@ -1,0 +1,214 @@
+//! The `sphflume` command line.
+
+use clap::{Parser, Subcommand};
+use sphflume::scene::Scene;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "sphflume",
+    version,
+    about = "2D weakly-compressible SPH numerical wave flume (after Zheng et al. 2012)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scene to its end time. Writes DIR/series.csv (column t in s, then one column per probe, headed by
+    /// its name) and DIR/summary.json. A failed run writes DIR/failure.json and DIR/series.csv.partial instead.
+    Run {
+        /// Scene file (TOML, or JSON if it ends in .json). See schemas/scene.schema.json.
+        scene: PathBuf,
+        /// Output directory (created if missing).
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Worker threads (default: all cores). Results are bit-identical at any count.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Override a scene field, e.g. --set sph.dx_m=0.0025 --set sph.boundary.method=dynamic_boundary.
+        /// Values are TOML; array elements by index (fluid.0.width_m=0.2). Repeatable.
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        set: Vec<String>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Validate a scene and print what it resolves to (particle spacing, c0, time-step control, probes).
+    Check {
+        scene: PathBuf,
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        set: Vec<String>,
+    },
+    /// Print the JSON Schema of scene files.
+    Schema,
+    /// Measure throughput.
+    #[command(subcommand)]
+    Bench(BenchCommand),
+}
+
+#[derive(Subcommand)]
+enum BenchCommand {
+    /// Particle-steps per second of a scene rescaled to several particle counts, with time per stage.
+    Sph {
+        /// Scene to rescale (default: the seed's dam break).
+        #[arg(long, default_value = "examples/scenes/dam_break_zheng2012.toml")]
+        scene: PathBuf,
+        /// Particle counts (fluid plus boundary), comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "2000,20000,200000")]
+        particles: Vec<usize>,
+        /// Thread counts, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "1,2")]
+        threads: Vec<usize>,
+        /// Timed steps per measurement.
+        #[arg(long, default_value_t = 100)]
+        steps: usize,
+        /// Untimed steps first.
+        #[arg(long, default_value_t = 20)]
+        warmup: usize,
+        /// One JSON object per line instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run {
+            scene,
+            out,
+            threads,
+            set,
+            quiet,
+        } => {
+            let scene = match Scene::load(&scene, &set) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let pool = match sphflume::run::thread_pool(threads) {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let progress = !quiet && std::io::IsTerminal::is_terminal(&std::io::stderr());
+            match pool.install(|| sphflume::run::run_scene(&scene, &out, progress)) {
+                Ok(s) => {
+                    println!(
+                        "{}: {} particles ({} fluid), {} steps to t = {} s in {:.2} s on {} threads ({:.3e} particle-steps/s)",
+                        scene.source.display(),
+                        s.particles,
+                        s.fluid_particles,
+                        s.steps,
+                        s.sim_time_s,
+                        s.wall_time_s,
+                        s.threads,
+                        s.particle_steps_per_s
+                    );
+                    println!("results: {}", out.join("series.csv").display());
+                    println!("summary: {}", out.join("summary.json").display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    eprintln!(
+                        "partial results: {}",
+                        out.join("series.csv.partial").display()
+                    );
+                    ExitCode::from(3)
+                }
+            }
+        }
+        Command::Check { scene, set } => match Scene::load(&scene, &set) {
+            Ok(s) => {
+                let p = &s.params;
+                println!("{}: valid", s.source.display());
+                println!(
+                    "  dx = {} m, h = {} m, kernel {:?}, c0 = {:.4} m/s",
+                    p.dx_m, p.h_m, p.kernel, p.c0_m_s
+                );
+                println!("  boundary {:?}", p.boundary);
+                println!(
+                    "  density diffusion {:?}, free surface {:?}",
+                    p.density_diffusion, p.free_surface
+                );
+                println!(
+                    "  time step {:?}, end {} s, output every {} s",
+                    p.time_step, s.end_time_s, s.output_interval_s
+                );
+                for pr in &s.probes {
+                    println!("  probe {}: {:?}", pr.name, pr.kind);
+                }
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(2)
+            }
+        },
+        Command::Schema => {
+            print!("{}", sphflume::scene::schema_json());
+            ExitCode::SUCCESS
+        }
+        Command::Bench(BenchCommand::Sph {
+            scene,
+            particles,
+            threads,
+            steps,
+            warmup,
+            json,
+        }) => {
+            let scene = match Scene::load(&scene, &[]) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            if !json {
+                println!(
+                    "{:>9} {:>8} {:>7} {:>10} {:>14}  stage ms/step",
+                    "particles", "fluid", "threads", "steps", "Mparticle-st/s"
+                );
+            }
+            for &n in &particles {
+                for &t in &threads {
+                    match sphflume::bench::bench_sph(&scene, n, t, warmup, steps) {
+                        Ok(row) if json => {
+                            println!("{}", serde_json::to_string(&row).expect("serialises"))
+                        }
+                        Ok(row) => {
+                            let stages: Vec<String> = row
+                                .stage_seconds_per_step
+                                .iter()
+                                .map(|(k, v)| format!("{k} {:.3}", v * 1e3))
+                                .collect();
+                            println!(
+                                "{:>9} {:>8} {:>7} {:>10} {:>14.3}  {}",
+                                row.particles,
+                                row.fluid_particles,
+                                row.threads,
+                                row.steps,
+                                row.particle_steps_per_s / 1e6,
+                                stages.join(", ")
+                            );
+                        }
+                        Err(e) => {
+                            eprintln!("error: {e}");
+                            return ExitCode::from(3);
+                        }
+                    }
+                }
+            }
+            ExitCode::SUCCESS
+        }
+    }
+}

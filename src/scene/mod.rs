@@ -1,0 +1,686 @@
+//! Scene files: what to simulate. TOML (or JSON), typed with serde, described by `schemas/scene.schema.json`
+//! (generated from these types), validated once into the core's [`Params`], [`Geometry`] and [`Probe`]s.
+//!
+//! Every field states its unit and default. A scene says only what it needs.
+
+use crate::sph::{
+    BoundaryMethod, DensityDiffusion, FluidBlock, FreeSurfaceRule, Geometry, Integrator,
+    KernelKind, Params, Probe, ProbeKind, Tank, TimeStepControl, WallId,
+};
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// A scene file as written.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    /// Free text describing the case.
+    #[serde(default)]
+    pub description: String,
+    /// How long to run and how often to record.
+    pub run: RunSpec,
+    /// Numerical method. Every field has a default.
+    #[serde(default)]
+    pub sph: SphSpec,
+    /// The tank.
+    pub tank: TankSpec,
+    /// Rectangles of water at rest at t = 0 (at least one).
+    pub fluid: Vec<FluidSpec>,
+    /// What to record. Each probe becomes a column of `series.csv`, headed by its name.
+    #[serde(default)]
+    pub probes: Vec<ProbeSpec>,
+}
+
+/// Run length and output.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RunSpec {
+    /// Simulated time to reach (s).
+    pub end_time_s: f64,
+    /// Interval between recorded rows (s). Default: end_time_s / 200.
+    #[serde(default)]
+    pub output_interval_s: Option<f64>,
+}
+
+/// Numerical method and fluid properties.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct SphSpec {
+    /// Initial particle spacing dx (m). Default 0.005 (the seed's dam break).
+    pub dx_m: f64,
+    /// Smoothing length as a multiple of dx; the kernel support is 2h. Default 1.3. (The seed's "1.2×2 times
+    /// the spacing" is read as h = 1.2 dx with support 2h; its scene sets 1.2.)
+    pub h_over_dx: f64,
+    /// Smoothing kernel. Default cubic_spline.
+    pub kernel: KernelKind,
+    /// Reference density ρ0 (kg/m³). Default 1000.
+    pub rho0_kg_m3: f64,
+    /// Largest speed expected in the flow (m/s). Default √(2 g H), H the highest fluid top above the bed.
+    pub expected_speed_m_s: Option<f64>,
+    /// Numerical speed of sound c0 (m/s). Default 10 × expected_speed_m_s (density varies < 1 %).
+    pub c0_m_s: Option<f64>,
+    /// Tait exponent γ (dimensionless). Default 7.
+    pub gamma: f64,
+    /// Gravity (m/s²). Default [0, -9.81].
+    pub gravity_m_s2: [f64; 2],
+    /// Monaghan (1992) artificial viscosity α (dimensionless, 0 = off). Default 0.01.
+    pub artificial_viscosity_alpha: f64,
+    /// Laminar kinematic viscosity ν (m²/s; the seed writes 1e-6 "kg m⁻¹ s⁻¹", a kinematic viscosity is m²/s).
+    /// Default 1e-6 (water).
+    pub kinematic_viscosity_m2_s: f64,
+    /// Density diffusion. Default fourtakas2019 with δ = 0.1.
+    pub density_diffusion: DensityDiffusion,
+    /// Free-surface rule. Default koshizuka1996 with β = 0.98.
+    pub free_surface: FreeSurfaceRule,
+    /// Wall treatment. Default mirror_particles, 3 lines.
+    pub boundary: BoundaryMethod,
+    /// Time integrator. Default symplectic.
+    pub integrator: Integrator,
+    /// Time step. Default adaptive with CFL 0.2.
+    pub time_step: TimeStepControl,
+    /// Smallest adaptive step before the run is declared failed (s). Default 1e-4 × h / c0.
+    pub dt_min_s: Option<f64>,
+    /// Allowed density range as multiples of ρ0. Default [0.8, 1.2].
+    pub density_bounds: [f64; 2],
+    /// Verlet-list skin beyond 2h, as a multiple of h (dimensionless). Default 0.3.
+    pub search_skin_over_h: f64,
+}
+
+impl Default for SphSpec {
+    fn default() -> Self {
+        SphSpec {
+            dx_m: 0.005,
+            h_over_dx: 1.3,
+            kernel: KernelKind::default(),
+            rho0_kg_m3: 1000.0,
+            expected_speed_m_s: None,
+            c0_m_s: None,
+            gamma: 7.0,
+            gravity_m_s2: [0.0, -9.81],
+            artificial_viscosity_alpha: 0.01,
+            kinematic_viscosity_m2_s: 1e-6,
+            density_diffusion: DensityDiffusion::default(),
+            free_surface: FreeSurfaceRule::default(),
+            boundary: BoundaryMethod::default(),
+            integrator: Integrator::default(),
+            time_step: TimeStepControl::default(),
+            dt_min_s: None,
+            density_bounds: [0.8, 1.2],
+            search_skin_over_h: 0.3,
+        }
+    }
+}
+
+/// A rectangular tank: back wall at x = 0, bed at y = 0, open top.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TankSpec {
+    /// Inner length (m).
+    pub length_m: f64,
+    /// Wall height (m); fluid above it has left the domain.
+    pub height_m: f64,
+    /// Whether there is a wall at x = length_m. Default true.
+    #[serde(default = "yes")]
+    pub right_wall: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// A rectangle of water at rest (hydrostatic), by its lower-left corner.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FluidSpec {
+    /// Left edge (m). Default 0.
+    #[serde(default)]
+    pub x_m: f64,
+    /// Bottom edge (m). Default 0.
+    #[serde(default)]
+    pub y_m: f64,
+    /// Width (m), rounded to whole particles.
+    pub width_m: f64,
+    /// Height (m), rounded to whole particles.
+    pub height_m: f64,
+}
+
+/// A probe: `name` heads its column in `series.csv`.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ProbeSpec {
+    /// Surge front (m) from the back wall: leading fluid on the bed, plus dx/2.
+    SurgeFront { name: String },
+    /// Height (m) of the fluid at the back wall, plus dx/2.
+    ColumnHeight { name: String },
+    /// Pressure (Pa) at a point, e.g. on a wall.
+    Pressure {
+        name: String,
+        /// (m)
+        x_m: f64,
+        /// (m)
+        y_m: f64,
+    },
+    /// Normal force on a wall (N per metre of width), positive into the wall.
+    WallForce { name: String, wall: WallId },
+}
+
+impl ProbeSpec {
+    fn name(&self) -> &str {
+        match self {
+            ProbeSpec::SurgeFront { name }
+            | ProbeSpec::ColumnHeight { name }
+            | ProbeSpec::Pressure { name, .. }
+            | ProbeSpec::WallForce { name, .. } => name,
+        }
+    }
+}
+
+/// A validated scene: what the core and the runner take.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub source: PathBuf,
+    pub description: String,
+    pub params: Params,
+    pub geometry: Geometry,
+    pub probes: Vec<Probe>,
+    pub end_time_s: f64,
+    pub output_interval_s: f64,
+}
+
+/// Why a scene was rejected.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error("{file}: cannot read: {source}")]
+    Read {
+        file: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{file}: {reason}")]
+    Parse { file: PathBuf, reason: String },
+    #[error("{file}: --set {set}: {reason}")]
+    Override {
+        file: PathBuf,
+        set: String,
+        reason: String,
+    },
+    #[error("{file}: field `{field}`: {reason}")]
+    Invalid {
+        file: PathBuf,
+        field: String,
+        reason: String,
+    },
+}
+
+/// Largest particle count a scene may ask for; beyond this it is almost surely a units mistake.
+pub const MAX_PARTICLES: f64 = 20e6;
+
+impl Scene {
+    /// Read, override (`key.path=value`, TOML values; array elements by index, e.g. `fluid.0.width_m=0.2`),
+    /// parse and validate a scene file.
+    pub fn load(path: &Path, overrides: &[String]) -> Result<Scene, SceneError> {
+        let text = std::fs::read_to_string(path).map_err(|e| SceneError::Read {
+            file: path.into(),
+            source: e,
+        })?;
+        Scene::from_text(path, &text, overrides)
+    }
+
+    /// As [`Scene::load`], from text already read. JSON when the path ends in `.json`, else TOML.
+    pub fn from_text(path: &Path, text: &str, overrides: &[String]) -> Result<Scene, SceneError> {
+        let file = path.to_path_buf();
+        let parse_err = |reason: String| SceneError::Parse {
+            file: file.clone(),
+            reason,
+        };
+        let mut value: toml::Value = if path.extension().is_some_and(|e| e == "json") {
+            let j: serde_json::Value =
+                serde_json::from_str(text).map_err(|e| parse_err(format!("JSON: {e}")))?;
+            toml::Value::try_from(j).map_err(|e| parse_err(format!("JSON: {e}")))?
+        } else {
+            toml::Value::Table(
+                text.parse::<toml::Table>()
+                    .map_err(|e| parse_err(e.to_string()))?,
+            )
+        };
+        for set in overrides {
+            apply_override(&mut value, set).map_err(|reason| SceneError::Override {
+                file: file.clone(),
+                set: set.clone(),
+                reason,
+            })?;
+        }
+        let spec: SceneFile =
+            SceneFile::deserialize(value).map_err(|e| parse_err(e.to_string()))?;
+        spec.validate(path)
+    }
+}
+
+/// Set `a.b.c=value` in a TOML tree, creating tables on the way.
+fn apply_override(root: &mut toml::Value, set: &str) -> Result<(), String> {
+    let (key, raw) = set.split_once('=').ok_or("expected key.path=value")?;
+    let key = key.trim();
+    if key.is_empty() {
+        return Err("empty key".into());
+    }
+    let value = match format!("v = {}", raw.trim()).parse::<toml::Table>() {
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or(toml::Value::String(raw.trim().into())),
+        Err(_) => toml::Value::String(raw.trim().to_string()),
+    };
+    let parts: Vec<&str> = key.split('.').collect();
+    let mut cur = root;
+    for (k, part) in parts.iter().enumerate() {
+        let last = k + 1 == parts.len();
+        cur = match cur {
+            toml::Value::Table(t) => {
+                if last {
+                    t.insert(part.to_string(), value);
+                    return Ok(());
+                }
+                t.entry(part.to_string())
+                    .or_insert_with(|| toml::Value::Table(Default::default()))
+            }
+            toml::Value::Array(a) => {
+                let i: usize = part
+                    .parse()
+                    .map_err(|_| format!("`{part}` indexes an array: use a number"))?;
+                let len = a.len();
+                let slot = a
+                    .get_mut(i)
+                    .ok_or(format!("index {i} out of range (length {len})"))?;
+                if last {
+                    *slot = value;
+                    return Ok(());
+                }
+                slot
+            }
+            _ => return Err(format!("`{}` is not a table", parts[..k].join("."))),
+        };
+    }
+    unreachable!("the loop returns at the last part")
+}
+
+impl SceneFile {
+    /// Check every field once and resolve defaults into the core's types.
+    pub fn validate(self, path: &Path) -> Result<Scene, SceneError> {
+        let bad = |field: &str, reason: String| SceneError::Invalid {
+            file: path.to_path_buf(),
+            field: field.to_string(),
+            reason,
+        };
+        let pos = |field: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(v)
+            } else {
+                Err(bad(
+                    field,
+                    format!("must be a positive finite number, got {v}"),
+                ))
+            }
+        };
+        let s = &self.sph;
+        let dx = pos("sph.dx_m", s.dx_m)?;
+        let h_over_dx = pos("sph.h_over_dx", s.h_over_dx)?;
+        if !(1.0..=3.0).contains(&h_over_dx) {
+            return Err(bad(
+                "sph.h_over_dx",
+                format!("{h_over_dx} is outside [1, 3]"),
+            ));
+        }
+        let h = h_over_dx * dx;
+        let rho0 = pos("sph.rho0_kg_m3", s.rho0_kg_m3)?;
+        let gamma = pos("sph.gamma", s.gamma)?;
+        if !s.gravity_m_s2.iter().all(|g| g.is_finite()) {
+            return Err(bad("sph.gravity_m_s2", "must be finite".into()));
+        }
+        let g = s.gravity_m_s2[0].hypot(s.gravity_m_s2[1]);
+        if !(s.artificial_viscosity_alpha.is_finite() && s.artificial_viscosity_alpha >= 0.0) {
+            return Err(bad("sph.artificial_viscosity_alpha", "must be ≥ 0".into()));
+        }
+        if !(s.kinematic_viscosity_m2_s.is_finite() && s.kinematic_viscosity_m2_s >= 0.0) {
+            return Err(bad("sph.kinematic_viscosity_m2_s", "must be ≥ 0".into()));
+        }
+        match s.density_diffusion {
+            DensityDiffusion::MolteniColagrossi2009 { delta }
+            | DensityDiffusion::Fourtakas2019 { delta }
+                if !(0.0..=1.0).contains(&delta) =>
+            {
+                return Err(bad(
+                    "sph.density_diffusion.delta",
+                    format!("{delta} is outside [0, 1]"),
+                ));
+            }
+            _ => {}
+        }
+        if let FreeSurfaceRule::Koshizuka1996 { beta } = s.free_surface {
+            if !(beta > 0.0 && beta < 1.0) {
+                return Err(bad(
+                    "sph.free_surface.beta",
+                    format!("{beta} is outside (0, 1)"),
+                ));
+            }
+        }
+        let layers = s.boundary.layers();
+        if layers < 2 || layers > 8 {
+            return Err(bad(
+                "sph.boundary.layers",
+                format!("{layers} is outside [2, 8]"),
+            ));
+        }
+        if (layers as f64) * dx < 2.0 * h - 0.5 * dx {
+            return Err(bad(
+                "sph.boundary.layers",
+                format!(
+                    "{layers} lines ({:.4} m) do not cover the kernel support 2h = {:.4} m",
+                    layers as f64 * dx,
+                    2.0 * h
+                ),
+            ));
+        }
+        match s.time_step {
+            TimeStepControl::Adaptive { cfl } if !(cfl > 0.0 && cfl <= 1.0) => {
+                return Err(bad("sph.time_step.cfl", format!("{cfl} is outside (0, 1]")));
+            }
+            TimeStepControl::Fixed { dt_s } if !(dt_s.is_finite() && dt_s > 0.0) => {
+                return Err(bad(
+                    "sph.time_step.dt_s",
+                    format!("must be positive, got {dt_s}"),
+                ));
+            }
+            _ => {}
+        }
+        let [lo, hi] = s.density_bounds;
+        if !(lo > 0.0 && lo < 1.0 && hi > 1.0 && hi.is_finite()) {
+            return Err(bad(
+                "sph.density_bounds",
+                format!("[{lo}, {hi}] must satisfy 0 < low < 1 < high"),
+            ));
+        }
+        if !(s.search_skin_over_h.is_finite()
+            && s.search_skin_over_h >= 0.05
+            && s.search_skin_over_h <= 2.0)
+        {
+            return Err(bad(
+                "sph.search_skin_over_h",
+                format!("{} is outside [0.05, 2]", s.search_skin_over_h),
+            ));
+        }
+
+        let tank = Tank {
+            length_m: pos("tank.length_m", self.tank.length_m)?,
+            height_m: pos("tank.height_m", self.tank.height_m)?,
+            right_wall: self.tank.right_wall,
+        };
+        if self.fluid.is_empty() {
+            return Err(bad("fluid", "at least one fluid block is needed".into()));
+        }
+        let mut blocks = Vec::new();
+        let eps = 1e-9 * tank.length_m.max(tank.height_m);
+        let mut n_particles = 0.0;
+        for (i, f) in self.fluid.iter().enumerate() {
+            let field = |name: &str| format!("fluid[{i}].{name}");
+            let w = pos(&field("width_m"), f.width_m)?;
+            let hgt = pos(&field("height_m"), f.height_m)?;
+            if !(f.x_m.is_finite() && f.y_m.is_finite()) {
+                return Err(bad(&field("x_m"), "must be finite".into()));
+            }
+            if f.x_m < -eps || f.x_m + w > tank.length_m + eps {
+                return Err(bad(
+                    &field("x_m"),
+                    format!(
+                        "block [{}, {}] m is outside the tank [0, {}] m",
+                        f.x_m,
+                        f.x_m + w,
+                        tank.length_m
+                    ),
+                ));
+            }
+            if f.y_m < -eps || f.y_m + hgt > tank.height_m + eps {
+                return Err(bad(
+                    &field("y_m"),
+                    format!(
+                        "block [{}, {}] m is outside the tank [0, {}] m",
+                        f.y_m,
+                        f.y_m + hgt,
+                        tank.height_m
+                    ),
+                ));
+            }
+            if w < dx || hgt < dx {
+                return Err(bad(
+                    &field("width_m"),
+                    format!("block is smaller than one particle spacing {dx} m"),
+                ));
+            }
+            n_particles += (w / dx) * (hgt / dx);
+            blocks.push(FluidBlock {
+                x_m: f.x_m,
+                y_m: f.y_m,
+                width_m: w,
+                height_m: hgt,
+            });
+        }
+        n_particles += 2.0 * layers as f64 * (tank.length_m + 2.0 * tank.height_m) / dx;
+        if n_particles > MAX_PARTICLES {
+            return Err(bad("sph.dx_m", format!("{dx} m gives about {n_particles:.3e} particles, over the limit {MAX_PARTICLES:.0e}")));
+        }
+        let top = blocks
+            .iter()
+            .map(|b| b.y_m + b.height_m)
+            .fold(0.0, f64::max);
+        let v_max = match s.expected_speed_m_s {
+            Some(v) => pos("sph.expected_speed_m_s", v)?,
+            None => (2.0 * g * top).sqrt(),
+        };
+        let c0 = match s.c0_m_s {
+            Some(c) => pos("sph.c0_m_s", c)?,
+            None => pos("sph.expected_speed_m_s", 10.0 * v_max)?,
+        };
+        let repulsion = match s.boundary {
+            BoundaryMethod::MirrorParticles {
+                repulsion_m2_s2: Some(d),
+                ..
+            } => pos("sph.boundary.repulsion_m2_s2", d)?,
+            _ => c0 * c0 / 100.0,
+        };
+        let dt_min = match s.dt_min_s {
+            Some(d) => pos("sph.dt_min_s", d)?,
+            None => 1e-4 * h / c0,
+        };
+        let params = Params {
+            dx_m: dx,
+            h_m: h,
+            kernel: s.kernel,
+            rho0_kg_m3: rho0,
+            c0_m_s: c0,
+            gamma,
+            gravity_m_s2: s.gravity_m_s2,
+            artificial_viscosity_alpha: s.artificial_viscosity_alpha,
+            kinematic_viscosity_m2_s: s.kinematic_viscosity_m2_s,
+            density_diffusion: s.density_diffusion,
+            free_surface: s.free_surface,
+            boundary: s.boundary,
+            repulsion_m2_s2: repulsion,
+            integrator: s.integrator,
+            time_step: s.time_step,
+            dt_min_s: dt_min,
+            density_bounds: s.density_bounds,
+            search_skin_over_h: s.search_skin_over_h,
+        };
+
+        let end = pos("run.end_time_s", self.run.end_time_s)?;
+        let interval = match self.run.output_interval_s {
+            Some(i) => pos("run.output_interval_s", i)?,
+            None => end / 200.0,
+        };
+        if end / interval > 1e7 {
+            return Err(bad(
+                "run.output_interval_s",
+                format!("{interval} s gives more than 1e7 rows"),
+            ));
+        }
+
+        let mut probes = Vec::new();
+        for (i, p) in self.probes.iter().enumerate() {
+            let name = p.name().trim();
+            if name.is_empty() || name.contains([',', '"', '\n']) || name == "t" {
+                return Err(bad(
+                    &format!("probes[{i}].name"),
+                    format!("`{name}` must be non-empty, not `t`, without commas or quotes"),
+                ));
+            }
+            if probes.iter().any(|q: &Probe| q.name == name) {
+                return Err(bad(
+                    &format!("probes[{i}].name"),
+                    format!("`{name}` is used twice"),
+                ));
+            }
+            let kind = match *p {
+                ProbeSpec::SurgeFront { .. } => ProbeKind::SurgeFront,
+                ProbeSpec::ColumnHeight { .. } => ProbeKind::ColumnHeight,
+                ProbeSpec::Pressure { x_m, y_m, .. } => {
+                    if !(x_m >= 0.0 && x_m <= tank.length_m && y_m >= 0.0 && y_m <= tank.height_m) {
+                        return Err(bad(
+                            &format!("probes[{i}].x_m"),
+                            format!("({x_m}, {y_m}) m is outside the tank"),
+                        ));
+                    }
+                    ProbeKind::Pressure { x_m, y_m }
+                }
+                ProbeSpec::WallForce { wall, .. } => {
+                    if wall == WallId::Right && !tank.right_wall {
+                        return Err(bad(
+                            &format!("probes[{i}].wall"),
+                            "the tank has no right wall".into(),
+                        ));
+                    }
+                    ProbeKind::WallForce { wall }
+                }
+            };
+            probes.push(Probe {
+                name: name.to_string(),
+                kind,
+            });
+        }
+
+        Ok(Scene {
+            source: path.to_path_buf(),
+            description: self.description,
+            params,
+            geometry: Geometry {
+                tank,
+                fluid: blocks,
+            },
+            probes,
+            end_time_s: end,
+            output_interval_s: interval,
+        })
+    }
+}
+
+/// The JSON Schema of scene files, as committed in `schemas/scene.schema.json`.
+pub fn schema_json() -> String {
+    let schema = schemars::schema_for!(SceneFile);
+    serde_json::to_string_pretty(&schema).expect("a schema serialises") + "\n"
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn committed_schema_is_current() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("schemas/scene.schema.json");
+        let committed = std::fs::read_to_string(&path).expect("schemas/scene.schema.json exists");
+        assert!(
+            committed == schema_json(),
+            "schemas/scene.schema.json is stale: run `sphflume schema > schemas/scene.schema.json`"
+        );
+    }
+
+    #[test]
+    fn shipped_scenes_validate_and_name_the_probes() {
+        for name in ["dam_break_martin_moyce.toml", "dam_break_zheng2012.toml"] {
+            let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("examples/scenes")
+                .join(name);
+            let s = Scene::load(&path, &[]).unwrap_or_else(|e| panic!("{e}"));
+            let names: Vec<&str> = s.probes.iter().map(|p| p.name.as_str()).collect();
+            assert!(
+                names.contains(&"front") && names.contains(&"column_height"),
+                "{name}: {names:?}"
+            );
+        }
+        let seed = Scene::load(
+            &Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes/dam_break_zheng2012.toml"),
+            &[],
+        )
+        .unwrap();
+        assert_eq!(seed.params.dx_m, 0.005);
+        assert_eq!(seed.geometry.fluid[0].width_m, 0.1);
+        assert_eq!(seed.geometry.fluid[0].height_m, 0.2);
+    }
+
+    fn minimal() -> String {
+        "[run]\nend_time_s = 0.1\n[tank]\nlength_m = 0.5\nheight_m = 0.3\n[[fluid]]\nwidth_m = 0.1\nheight_m = 0.2\n".into()
+    }
+
+    fn err(text: &str, sets: &[&str]) -> String {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        Scene::from_text(Path::new("bad.toml"), text, &sets)
+            .unwrap_err()
+            .to_string()
+    }
+
+    #[test]
+    fn bad_scenes_are_rejected_naming_file_field_and_reason() {
+        let m = minimal();
+        let cases: Vec<(String, Vec<&str>, &str)> = vec![
+            (m.clone(), vec!["sph.dx_m=-1"], "sph.dx_m"),
+            (m.clone(), vec!["sph.h_over_dx=7"], "sph.h_over_dx"),
+            (m.clone(), vec!["fluid.0.width_m=2"], "fluid[0].x_m"),
+            (m.clone(), vec!["sph.boundary={method=\"dynamic_boundary\",layers=1}"], "sph.boundary.layers"),
+            (m.clone(), vec!["sph.free_surface={method=\"koshizuka1996\",beta=1.5}"], "sph.free_surface.beta"),
+            (m.clone(), vec!["sph.dx_m=1e-6"], "sph.dx_m"),
+            (m.clone(), vec!["sph.density_bounds=[1.1, 1.2]"], "sph.density_bounds"),
+            (m.clone() + "[[probes]]\nname = \"a\"\nkind = \"surge_front\"\n[[probes]]\nname = \"a\"\nkind = \"column_height\"\n", vec![], "probes[1].name"),
+            (m.clone() + "[[probes]]\nname = \"p\"\nkind = \"pressure\"\nx_m = 9\ny_m = 0\n", vec![], "probes[0].x_m"),
+            (m.replace("[[fluid]]\nwidth_m = 0.1\nheight_m = 0.2\n", ""), vec![], "fluid"),
+            (m.clone() + "bogus = 1\n", vec![], "bogus"),
+            (m.replace("end_time_s = 0.1", "end_time_s = \"soon\""), vec![], "end_time_s"),
+            (m.clone(), vec!["sph.kernel=\"gaussian\""], "gaussian"),
+            (m.clone(), vec!["nodot"], "key.path=value"),
+        ];
+        for (text, sets, field) in cases {
+            let e = err(&text, &sets);
+            assert!(
+                e.contains("bad.toml") && e.contains(field),
+                "{sets:?}: `{e}` should name bad.toml and {field}"
+            );
+        }
+    }
+
+    #[test]
+    fn overrides_reach_nested_fields_and_array_elements() {
+        let s = Scene::from_text(
+            Path::new("ok.toml"),
+            &minimal(),
+            &[
+                "sph.dx_m=0.01".into(),
+                "fluid.0.width_m=0.2".into(),
+                "sph.boundary.method=\"dynamic_boundary\"".into(),
+            ],
+        )
+        .unwrap();
+        assert_eq!(s.params.dx_m, 0.01);
+        assert_eq!(s.geometry.fluid[0].width_m, 0.2);
+        assert!(matches!(
+            s.params.boundary,
+            BoundaryMethod::DynamicBoundary { layers: 3 }
+        ));
+        // Defaults resolved: c0 = 10 √(2 g H).
+        assert!((s.params.c0_m_s - 10.0 * (2.0f64 * 9.81 * 0.2).sqrt()).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,113 @@
+//! Typed failures of a run: what went wrong, when, in which stage, to which particle.
+
+use std::fmt;
+
+/// The stages of one step, in order. Timed through [`super::StageObserver`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stage {
+    /// Rebuild the Verlet neighbour list (and re-sort fluid by cell) when particles have moved far enough.
+    Neighbours,
+    /// Equation of state, and mirror particles copying their wall particle.
+    Pressure,
+    /// Pair interactions at the start of the step, and the time step.
+    Forces,
+    /// Half-step prediction.
+    Predict,
+    /// Pair interactions at the half step.
+    ForcesHalf,
+    /// Full-step correction, free-surface rule, boundary density floor.
+    Correct,
+    /// Blow-up checks: non-finite values, domain, density bounds.
+    Check,
+}
+
+impl Stage {
+    pub const ALL: [Stage; 7] = [
+        Stage::Neighbours,
+        Stage::Pressure,
+        Stage::Forces,
+        Stage::Predict,
+        Stage::ForcesHalf,
+        Stage::Correct,
+        Stage::Check,
+    ];
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Neighbours => "neighbours",
+            Stage::Pressure => "pressure",
+            Stage::Forces => "forces",
+            Stage::Predict => "predict",
+            Stage::ForcesHalf => "forces_half",
+            Stage::Correct => "correct",
+            Stage::Check => "check",
+        }
+    }
+}
+
+/// What blew up.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum FailureKind {
+    /// A position, velocity or density became NaN or infinite.
+    NonFinite { quantity: &'static str },
+    /// A fluid particle left the domain (the tank and its boundary band).
+    LeftDomain { x_m: f64, y_m: f64 },
+    /// Density left `[low, high] × ρ0`.
+    DensityOutOfBounds {
+        rho_kg_m3: f64,
+        low_kg_m3: f64,
+        high_kg_m3: f64,
+    },
+    /// The adaptive time step fell below the minimum.
+    TimeStepCollapse { dt_s: f64, dt_min_s: f64 },
+}
+
+/// A run ended by a blow-up. `particle` is the stable particle id (its index in the initial layout).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct SimError {
+    pub time_s: f64,
+    pub step: u64,
+    pub stage: Stage,
+    pub particle: Option<u32>,
+    pub failure: FailureKind,
+}
+
+impl fmt::Display for SimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "simulation failed at t = {:.6} s (step {}, stage {})",
+            self.time_s,
+            self.step,
+            self.stage.name()
+        )?;
+        if let Some(p) = self.particle {
+            write!(f, ", particle {p}")?;
+        }
+        match &self.failure {
+            FailureKind::NonFinite { quantity } => write!(f, ": {quantity} is not finite"),
+            FailureKind::LeftDomain { x_m, y_m } => {
+                write!(f, ": left the domain at ({x_m:.4}, {y_m:.4}) m")
+            }
+            FailureKind::DensityOutOfBounds {
+                rho_kg_m3,
+                low_kg_m3,
+                high_kg_m3,
+            } => {
+                write!(
+                    f,
+                    ": density {rho_kg_m3:.3} kg/m³ outside [{low_kg_m3:.1}, {high_kg_m3:.1}]"
+                )
+            }
+            FailureKind::TimeStepCollapse { dt_s, dt_min_s } => {
+                write!(
+                    f,
+                    ": time step {dt_s:.3e} s below the minimum {dt_min_s:.3e} s"
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for SimError {}

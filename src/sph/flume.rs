@@ -1,0 +1,650 @@
+//! The flume: particles, neighbour list and integrator behind a caller-driven API (`step`, `advance_to`).
+
+use super::error::{FailureKind, SimError, Stage};
+use super::methods::{FreeSurfaceRule, TimeStepControl};
+use super::nnps::{CellList, NeighbourList, Points};
+use super::params::{eos, Geometry, Params};
+use super::particles::Particles;
+use super::physics::{PairModel, RateStats, Rates};
+use rayon::prelude::*;
+
+/// Told when each stage of a step begins and ends, e.g. to time it. The core reads no clock itself.
+pub trait StageObserver {
+    fn begin(&mut self, _stage: Stage) {}
+    fn end(&mut self, _stage: Stage) {}
+}
+
+/// No observer.
+impl StageObserver for () {}
+
+/// Counters of the neighbour search and integrator.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FlumeStats {
+    pub steps: u64,
+    pub neighbour_rebuilds: u64,
+    /// Time step of the last completed step (s).
+    pub last_dt_s: f64,
+    /// Smallest and largest step taken so far (s).
+    pub min_dt_s: f64,
+    pub max_dt_s: f64,
+}
+
+/// A 2D WCSPH flume. See the crate docs for the contract.
+pub struct Flume {
+    params: Params,
+    geometry: Geometry,
+    model: PairModel,
+    ps: Particles,
+    rates: Rates,
+    // State at the start of the step (symplectic scheme).
+    x0: Vec<f64>,
+    y0: Vec<f64>,
+    vx0: Vec<f64>,
+    vy0: Vec<f64>,
+    rho0: Vec<f64>,
+    // Neighbour search.
+    cells: CellList,
+    sorter: CellList,
+    nl: NeighbourList,
+    list_radius: f64,
+    ref_x: Vec<f64>,
+    ref_y: Vec<f64>,
+    scratch_f: Vec<f64>,
+    scratch_u: Vec<u32>,
+    perm: Vec<u32>,
+    // Time.
+    time_s: f64,
+    max_speed: f64,
+    stats: FlumeStats,
+    /// `[xmin, xmax, ymin, ymax]` (m): leaving it is a failure.
+    domain: [f64; 4],
+    failed: Option<SimError>,
+}
+
+impl Flume {
+    /// Lay out the particles of `geometry` at rest and hydrostatic, at t = 0.
+    pub fn new(params: Params, geometry: Geometry) -> Flume {
+        let ps = Particles::layout(&geometry, &params);
+        let model = PairModel::new(&params, ps.n_evolving);
+        let n = ps.len();
+        let band = params.boundary.layers() as f64 * params.dx_m;
+        let domain = [
+            -band,
+            geometry.tank.length_m + band,
+            -band,
+            geometry.tank.height_m,
+        ];
+        let list_radius = params.h_m * (2.0 + params.search_skin_over_h);
+        let mut rates = Rates::default();
+        rates.resize(n);
+        let mut f = Flume {
+            model,
+            rates,
+            x0: vec![0.0; n],
+            y0: vec![0.0; n],
+            vx0: vec![0.0; n],
+            vy0: vec![0.0; n],
+            rho0: vec![0.0; n],
+            cells: CellList::new(),
+            sorter: CellList::new(),
+            nl: NeighbourList::new(),
+            list_radius,
+            ref_x: Vec::with_capacity(n),
+            ref_y: Vec::with_capacity(n),
+            scratch_f: Vec::with_capacity(n),
+            scratch_u: Vec::with_capacity(n),
+            perm: Vec::with_capacity(n),
+            time_s: 0.0,
+            max_speed: 0.0,
+            stats: FlumeStats {
+                min_dt_s: f64::INFINITY,
+                ..Default::default()
+            },
+            domain,
+            failed: None,
+            params,
+            geometry,
+            ps,
+        };
+        f.rebuild_neighbours();
+        f.update_pressure();
+        f
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+    pub fn geometry(&self) -> &Geometry {
+        &self.geometry
+    }
+    pub fn particles(&self) -> &Particles {
+        &self.ps
+    }
+    pub fn neighbours(&self) -> &NeighbourList {
+        &self.nl
+    }
+    pub(crate) fn cells(&self) -> &CellList {
+        &self.cells
+    }
+    pub(crate) fn model(&self) -> &PairModel {
+        &self.model
+    }
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.time_s
+    }
+    pub fn stats(&self) -> FlumeStats {
+        self.stats
+    }
+    /// The failure that ended the run, if any; every later call returns it again.
+    pub fn failure(&self) -> Option<&SimError> {
+        self.failed.as_ref()
+    }
+
+    /// One step of the largest stable size.
+    pub fn step(&mut self) -> Result<f64, SimError> {
+        self.step_observed(f64::INFINITY, &mut ())
+    }
+
+    /// Sub-step until exactly `t_s` (s). A target at or before the current time does nothing.
+    pub fn advance_to(&mut self, t_s: f64) -> Result<(), SimError> {
+        self.advance_to_observed(t_s, &mut ())
+    }
+
+    /// [`Flume::advance_to`] reporting each stage to `obs`.
+    pub fn advance_to_observed(
+        &mut self,
+        t_s: f64,
+        obs: &mut impl StageObserver,
+    ) -> Result<(), SimError> {
+        if let Some(e) = &self.failed {
+            return Err(e.clone());
+        }
+        while self.time_s < t_s {
+            self.step_observed(t_s, obs)?;
+        }
+        Ok(())
+    }
+
+    /// One step that does not pass `t_limit_s`; returns the step taken (s). The numbered stages of the step:
+    pub fn step_observed(
+        &mut self,
+        t_limit_s: f64,
+        obs: &mut impl StageObserver,
+    ) -> Result<f64, SimError> {
+        if let Some(e) = &self.failed {
+            return Err(e.clone());
+        }
+        let r = self.step_stages(t_limit_s, obs);
+        if let Err(e) = &r {
+            self.failed = Some(e.clone());
+        }
+        r
+    }
+
+    fn step_stages(
+        &mut self,
+        t_limit_s: f64,
+        obs: &mut impl StageObserver,
+    ) -> Result<f64, SimError> {
+        // 1. Neighbour list, rebuilt (with the fluid re-sorted by cell) only when the skin may be used up.
+        timed(obs, Stage::Neighbours, || {
+            if self.needs_rebuild() {
+                self.rebuild_neighbours();
+            }
+        });
+        // 2. Pressure from density; mirrors copy their wall particle.
+        timed(obs, Stage::Pressure, || self.update_pressure());
+        // 3. Rates at the start of the step, and the step size.
+        let stats = timed(obs, Stage::Forces, || {
+            self.model.rates(&self.ps, &self.nl, &mut self.rates)
+        });
+        let (dt, lands) = self.choose_dt(stats, t_limit_s)?;
+        // 4. Predictor: half a step.
+        timed(obs, Stage::Predict, || self.predict(dt));
+        // 5. Pressure and rates at the half step.
+        timed(obs, Stage::Pressure, || self.update_pressure());
+        timed(obs, Stage::ForcesHalf, || {
+            self.model.rates(&self.ps, &self.nl, &mut self.rates)
+        });
+        // 6. Corrector: the full step.
+        timed(obs, Stage::Correct, || self.correct(dt));
+        self.time_s = if lands { t_limit_s } else { self.time_s + dt };
+        self.stats.steps += 1;
+        self.stats.last_dt_s = dt;
+        self.stats.min_dt_s = self.stats.min_dt_s.min(dt);
+        self.stats.max_dt_s = self.stats.max_dt_s.max(dt);
+        // 7. Blow-up checks.
+        timed(obs, Stage::Check, || self.check())?;
+        Ok(dt)
+    }
+
+    /// The step: the stability limit, shortened to land on `t_limit_s` without leaving a sliver.
+    fn choose_dt(&self, stats: RateStats, t_limit_s: f64) -> Result<(f64, bool), SimError> {
+        let p = &self.params;
+        let h = p.h_m;
+        let dt_stable = match p.time_step {
+            TimeStepControl::Fixed { dt_s } => dt_s,
+            TimeStepControl::Adaptive { cfl } => {
+                let acc = stats.max_accel_sq.0.max(0.0).sqrt().sqrt(); // |a|^(1/2)
+                let dt_f = if acc > 0.0 {
+                    (h.sqrt()) / acc
+                } else {
+                    f64::INFINITY
+                };
+                let dt_cv = h / (p.c0_m_s + stats.max_visc.0.max(0.0));
+                let mut dt = cfl * dt_f.min(dt_cv);
+                if p.kinematic_viscosity_m2_s > 0.0 {
+                    dt = dt.min(0.125 * h * h / p.kinematic_viscosity_m2_s);
+                }
+                if !(dt >= p.dt_min_s) {
+                    let worst = if dt_f < dt_cv {
+                        stats.max_accel_sq.1
+                    } else {
+                        stats.max_visc.1
+                    };
+                    return Err(self.error(
+                        Stage::Forces,
+                        Some(worst),
+                        FailureKind::TimeStepCollapse {
+                            dt_s: dt,
+                            dt_min_s: p.dt_min_s,
+                        },
+                    ));
+                }
+                dt
+            }
+        };
+        let remaining = t_limit_s - self.time_s;
+        Ok(if remaining <= dt_stable {
+            (remaining, true)
+        } else if remaining < 2.0 * dt_stable {
+            (0.5 * remaining, false)
+        } else {
+            (dt_stable, false)
+        })
+    }
+
+    fn error(&self, stage: Stage, index: Option<usize>, failure: FailureKind) -> SimError {
+        SimError {
+            time_s: self.time_s,
+            step: self.stats.steps,
+            stage,
+            particle: index.and_then(|i| self.ps.id.get(i).copied()),
+            failure,
+        }
+    }
+
+    fn needs_rebuild(&self) -> bool {
+        let n = self.ps.len();
+        if self.nl.len() != n || self.ref_x.len() != n {
+            return true;
+        }
+        let nb = self.ps.n_boundary;
+        let d2 = (nb..n)
+            .into_par_iter()
+            .with_min_len(4096)
+            .map(|i| {
+                (self.ps.x[i] - self.ref_x[i]).powi(2) + (self.ps.y[i] - self.ref_y[i]).powi(2)
+            })
+            .reduce(|| 0.0, f64::max);
+        // Two particles approach by at most twice the largest displacement; keep room for the coming step.
+        let ahead = 2.0 * self.max_speed * self.stats.last_dt_s;
+        let skin = self.list_radius - 2.0 * self.params.h_m;
+        !(2.0 * (d2.sqrt() + ahead) < skin)
+    }
+
+    fn rebuild_neighbours(&mut self) {
+        let nb = self.ps.n_boundary;
+        // Re-sort fluid by cell so that neighbours sit close in memory.
+        self.sorter.build(
+            Points::new(&self.ps.x[nb..], &self.ps.y[nb..]),
+            self.list_radius,
+        );
+        self.perm.clear();
+        self.perm.extend_from_slice(self.sorter.order());
+        let ps = &mut self.ps;
+        for arr in [
+            &mut ps.x,
+            &mut ps.y,
+            &mut ps.vx,
+            &mut ps.vy,
+            &mut ps.rho,
+            &mut ps.p,
+        ] {
+            permute(&mut arr[nb..], &self.perm, &mut self.scratch_f);
+        }
+        permute(&mut ps.id[nb..], &self.perm, &mut self.scratch_u);
+        let pts = Points::new(&ps.x, &ps.y);
+        self.cells.build(pts, self.list_radius);
+        self.cells.fill(pts, self.list_radius, &mut self.nl);
+        self.ref_x.clear();
+        self.ref_x.extend_from_slice(&ps.x);
+        self.ref_y.clear();
+        self.ref_y.extend_from_slice(&ps.y);
+        self.stats.neighbour_rebuilds += 1;
+    }
+
+    fn update_pressure(&mut self) {
+        let (rho0, b, gamma) = (
+            self.params.rho0_kg_m3,
+            self.params.tait_b(),
+            self.params.gamma,
+        );
+        let ps = &mut self.ps;
+        let (ne, nb) = (ps.n_evolving, ps.n_boundary);
+        ps.p[..ne]
+            .par_iter_mut()
+            .zip(&ps.rho[..ne])
+            .with_min_len(1024)
+            .for_each(|(p, &r)| *p = eos(r, rho0, b, gamma));
+        ps.p[nb..]
+            .par_iter_mut()
+            .zip(&ps.rho[nb..])
+            .with_min_len(1024)
+            .for_each(|(p, &r)| *p = eos(r, rho0, b, gamma));
+        for i in ne..nb {
+            let j = ps.mirror_parent[i] as usize;
+            ps.p[i] = ps.p[j];
+            ps.rho[i] = ps.rho[j];
+        }
+    }
+
+    fn predict(&mut self, dt: f64) {
+        let half = 0.5 * dt;
+        let ps = &mut self.ps;
+        self.x0.copy_from_slice(&ps.x);
+        self.y0.copy_from_slice(&ps.y);
+        self.vx0.copy_from_slice(&ps.vx);
+        self.vy0.copy_from_slice(&ps.vy);
+        self.rho0.copy_from_slice(&ps.rho);
+        let (nb, ne) = (ps.n_boundary, ps.n_evolving);
+        let r = &self.rates;
+        let fs = free_surface(self.params.free_surface, self.params.rho0_kg_m3);
+        ps.x[nb..]
+            .par_iter_mut()
+            .zip(&mut ps.y[nb..])
+            .zip(&mut ps.vx[nb..])
+            .zip(&mut ps.vy[nb..])
+            .zip(&mut ps.rho[nb..])
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(k, ((((x, y), vx), vy), rho))| {
+                let i = nb + k;
+                *x += half * *vx;
+                *y += half * *vy;
+                *vx += half * r.ax[i];
+                *vy += half * r.ay[i];
+                *rho = fs(*rho + half * r.drho[i]);
+            });
+        let floor = self.params.rho0_kg_m3;
+        for i in 0..ne {
+            ps.rho[i] = (ps.rho[i] + half * r.drho[i]).max(floor);
+        }
+    }
+
+    fn correct(&mut self, dt: f64) {
+        let ps = &mut self.ps;
+        let (nb, ne) = (ps.n_boundary, ps.n_evolving);
+        let r = &self.rates;
+        let (x0, y0, vx0, vy0, rho0) = (&self.x0, &self.y0, &self.vx0, &self.vy0, &self.rho0);
+        let fs = free_surface(self.params.free_surface, self.params.rho0_kg_m3);
+        // ρ^{n+1} = ρ^n (2 − ε)/(2 + ε), ε = −(dρ/dt)^{n+½} dt / ρ^{n+½} (DualSPHysics' symplectic density).
+        let density = |i: usize, rho_half: f64| {
+            let eps = -r.drho[i] / rho_half * dt;
+            rho0[i] * (2.0 - eps) / (2.0 + eps)
+        };
+        ps.x[nb..]
+            .par_iter_mut()
+            .zip(&mut ps.y[nb..])
+            .zip(&mut ps.vx[nb..])
+            .zip(&mut ps.vy[nb..])
+            .zip(&mut ps.rho[nb..])
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(k, ((((x, y), vx), vy), rho))| {
+                let i = nb + k;
+                let (ux, uy) = (vx0[i] + dt * r.ax[i], vy0[i] + dt * r.ay[i]);
+                *x = x0[i] + 0.5 * dt * (vx0[i] + ux);
+                *y = y0[i] + 0.5 * dt * (vy0[i] + uy);
+                *vx = ux;
+                *vy = uy;
+                *rho = fs(density(i, *rho));
+            });
+        let floor = self.params.rho0_kg_m3;
+        for i in 0..ne {
+            ps.rho[i] = density(i, ps.rho[i]).max(floor);
+        }
+    }
+
+    /// First offending particle (lowest index, so the report does not depend on threads), and the top speed.
+    fn check(&mut self) -> Result<(), SimError> {
+        let ps = &self.ps;
+        let nb = ps.n_boundary;
+        let [x0, x1, y0, y1] = self.domain;
+        let rho0 = self.params.rho0_kg_m3;
+        let (lo, hi) = (
+            self.params.density_bounds[0] * rho0,
+            self.params.density_bounds[1] * rho0,
+        );
+        let bad = |i: usize| -> Option<FailureKind> {
+            let rho = ps.rho[i];
+            if !rho.is_finite() {
+                return Some(FailureKind::NonFinite {
+                    quantity: "density",
+                });
+            }
+            if i >= nb {
+                if !(ps.x[i].is_finite() && ps.y[i].is_finite()) {
+                    return Some(FailureKind::NonFinite {
+                        quantity: "position",
+                    });
+                }
+                if !(ps.vx[i].is_finite() && ps.vy[i].is_finite()) {
+                    return Some(FailureKind::NonFinite {
+                        quantity: "velocity",
+                    });
+                }
+                if ps.x[i] < x0 || ps.x[i] > x1 || ps.y[i] < y0 || ps.y[i] > y1 {
+                    return Some(FailureKind::LeftDomain {
+                        x_m: ps.x[i],
+                        y_m: ps.y[i],
+                    });
+                }
+            }
+            if rho < lo || rho > hi {
+                return Some(FailureKind::DensityOutOfBounds {
+                    rho_kg_m3: rho,
+                    low_kg_m3: lo,
+                    high_kg_m3: hi,
+                });
+            }
+            None
+        };
+        let found = (0..ps.len())
+            .into_par_iter()
+            .with_min_len(4096)
+            .filter(|&i| i < ps.n_evolving || i >= nb)
+            .find_map_first(|i| bad(i).map(|f| (i, f)));
+        if let Some((i, f)) = found {
+            return Err(self.error(Stage::Check, Some(i), f));
+        }
+        self.max_speed = (nb..ps.len())
+            .into_par_iter()
+            .with_min_len(4096)
+            .map(|i| ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i])
+            .reduce(|| 0.0, f64::max)
+            .sqrt();
+        Ok(())
+    }
+}
+
+fn timed<R>(obs: &mut impl StageObserver, stage: Stage, f: impl FnOnce() -> R) -> R {
+    obs.begin(stage);
+    let r = f();
+    obs.end(stage);
+    r
+}
+
+/// The free-surface rule as a density map.
+fn free_surface(rule: FreeSurfaceRule, rho0: f64) -> impl Fn(f64) -> f64 + Sync {
+    let beta_rho0 = match rule {
+        FreeSurfaceRule::Off => f64::NEG_INFINITY,
+        FreeSurfaceRule::Koshizuka1996 { beta } => beta * rho0,
+    };
+    move |rho| if rho < beta_rho0 { rho0 } else { rho }
+}
+
+/// `a[k] = a[perm[k]]`, through `scratch`.
+fn permute<T: Copy + Send + Sync>(a: &mut [T], perm: &[u32], scratch: &mut Vec<T>) {
+    scratch.clear();
+    scratch.extend(perm.iter().map(|&j| a[j as usize]));
+    a.copy_from_slice(scratch);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Scene;
+    use std::path::Path;
+
+    fn small_dam_break(extra: &[&str]) -> Flume {
+        let text = r#"
+            [run]
+            end_time_s = 0.1
+            [sph]
+            dx_m = 0.01
+            [tank]
+            length_m = 0.4
+            height_m = 0.3
+            [[fluid]]
+            width_m = 0.1
+            height_m = 0.2
+        "#;
+        let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+        let s = Scene::from_text(Path::new("t.toml"), text, &sets).unwrap();
+        Flume::new(s.params, s.geometry)
+    }
+
+    fn fluid_index_of_id(f: &Flume, id: u32) -> usize {
+        (f.ps.n_boundary..f.ps.len())
+            .find(|&i| f.ps.id[i] == id)
+            .unwrap()
+    }
+
+    #[test]
+    fn advance_to_lands_exactly_and_does_not_go_back() {
+        let mut f = small_dam_break(&[]);
+        for t in [0.0013, 0.002, 0.0100001, 0.03] {
+            f.advance_to(t).unwrap();
+            assert_eq!(f.time(), t);
+        }
+        let steps = f.stats().steps;
+        f.advance_to(0.01).unwrap();
+        assert_eq!((f.time(), f.stats().steps), (0.03, steps));
+    }
+
+    #[test]
+    fn fixed_step_is_kept_and_the_last_is_shortened() {
+        let mut f = small_dam_break(&["sph.time_step={method=\"fixed\",dt_s=1e-4}"]);
+        f.advance_to(0.00105).unwrap();
+        assert_eq!(f.stats().steps, 11);
+        assert_eq!(f.time(), 0.00105);
+        assert_eq!(f.stats().max_dt_s, 1e-4);
+    }
+
+    #[test]
+    fn non_finite_velocity_is_a_typed_error_naming_the_particle() {
+        let mut f = small_dam_break(&[]);
+        let id = f.ps.id[f.ps.n_boundary + 5];
+        let i = fluid_index_of_id(&f, id);
+        f.ps.vx[i] = f64::NAN;
+        // Within one step the NaN reaches the particle's neighbours: the report names it or one of them.
+        let near: Vec<u32> = std::iter::once(i)
+            .chain(f.nl.row(i).iter().map(|&j| j as usize))
+            .map(|j| f.ps.id[j])
+            .collect();
+        let e = f.advance_to(0.01).unwrap_err();
+        assert!(near.contains(&e.particle.unwrap()), "{e}");
+        assert_eq!(e.step, 1, "{e}");
+        assert!(matches!(e.failure, FailureKind::NonFinite { .. }), "{e}");
+        // The flume stays failed: the same error again, nothing advanced.
+        assert_eq!(f.advance_to(0.02).unwrap_err(), e);
+    }
+
+    #[test]
+    fn leaving_the_domain_is_a_typed_error() {
+        let mut f = small_dam_break(&["sph.time_step={method=\"fixed\",dt_s=1e-4}"]);
+        let i = f.ps.n_boundary + 3;
+        let id = f.ps.id[i];
+        f.ps.y[i] = f.geometry.tank.height_m - 1e-6;
+        f.ps.vy[i] = 5.0;
+        let e = f.advance_to(0.01).unwrap_err();
+        assert_eq!(e.stage, Stage::Check);
+        assert_eq!(e.particle, Some(id), "{e}");
+        assert!(matches!(e.failure, FailureKind::LeftDomain { .. }), "{e}");
+    }
+
+    #[test]
+    fn density_out_of_bounds_is_a_typed_error() {
+        let mut f = small_dam_break(&[]);
+        let i = f.ps.n_boundary + 40;
+        let id = f.ps.id[i];
+        f.ps.rho[i] = 1.5 * f.params.rho0_kg_m3;
+        let e = f.step().unwrap_err();
+        assert_eq!(e.particle, Some(id), "{e}");
+        assert!(
+            matches!(e.failure, FailureKind::DensityOutOfBounds { .. }),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn time_step_collapse_is_a_typed_error() {
+        let mut f = small_dam_break(&[]);
+        let i = f.ps.n_boundary + 7;
+        // Two fluid particles almost on top of each other with a huge closing speed: dt → 0.
+        let j =
+            f.nl.row(i)
+                .iter()
+                .map(|&j| j as usize)
+                .find(|&j| j >= f.ps.n_boundary)
+                .unwrap();
+        f.ps.vx[i] = 1e7;
+        f.ps.vx[j] = -1e7;
+        let e = f.step().unwrap_err();
+        assert_eq!(e.stage, Stage::Forces, "{e}");
+        assert!(
+            matches!(e.failure, FailureKind::TimeStepCollapse { .. }),
+            "{e}"
+        );
+        assert!(e.particle.is_some());
+    }
+
+    #[test]
+    fn a_far_too_large_fixed_step_fails_cleanly() {
+        let mut f = small_dam_break(&["sph.time_step={method=\"fixed\",dt_s=0.01}"]);
+        let e = f.advance_to(0.5).unwrap_err();
+        println!("{e}");
+        assert!(e.time_s < 0.5);
+    }
+
+    #[test]
+    fn neighbour_list_holds_every_pair_within_the_support() {
+        let mut f = small_dam_break(&[]);
+        f.advance_to(0.05).unwrap();
+        let r = 2.0 * f.params.h_m;
+        let mut exact = NeighbourList::new();
+        super::super::nnps::BruteForce.search(Points::new(&f.ps.x, &f.ps.y), r, &mut exact);
+        for i in 0..f.ps.len() {
+            let listed: std::collections::HashSet<u32> = f.nl.row(i).iter().copied().collect();
+            for j in exact.row(i) {
+                assert!(
+                    listed.contains(j),
+                    "pair ({i}, {j}) within 2h is missing from the Verlet list"
+                );
+            }
+        }
+    }
+    use super::super::nnps::NeighbourSearch;
+}

@@ -1,0 +1,148 @@
+//! Method variants, each named after its method or paper. Shared by the core and the scene layer.
+
+use serde::{Deserialize, Serialize};
+
+/// Density diffusion added to the continuity equation (δ-SPH), applied between fluid particles only.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
+pub enum DensityDiffusion {
+    /// No diffusion: the seed paper's plain continuity equation.
+    None,
+    /// Molteni & Colagrossi (2009), `δ h c0 ∇²ρ`. Damps density noise; near a free surface under gravity it
+    /// slowly diffuses the hydrostatic gradient.
+    MolteniColagrossi2009 {
+        /// Diffusion coefficient δ (dimensionless). Default 0.1.
+        #[serde(default = "default_delta")]
+        delta: f64,
+    },
+    /// Fourtakas et al. (2019): Molteni & Colagrossi applied to the dynamic density only (the hydrostatic part,
+    /// `ρ0 g·r_ab / c0²` to first order, is subtracted), so a still column stays still.
+    Fourtakas2019 {
+        /// Diffusion coefficient δ (dimensionless). Default 0.1.
+        #[serde(default = "default_delta")]
+        delta: f64,
+    },
+}
+
+fn default_delta() -> f64 {
+    0.1
+}
+
+impl Default for DensityDiffusion {
+    fn default() -> Self {
+        DensityDiffusion::Fourtakas2019 { delta: 0.1 }
+    }
+}
+
+/// Free-surface treatment.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
+pub enum FreeSurfaceRule {
+    /// No special treatment.
+    Off,
+    /// The seed's rule after Koshizuka et al. (1996): a fluid particle with `ρ < β ρ0` is a free-surface particle
+    /// and gets `ρ = ρ0` (zero pressure).
+    Koshizuka1996 {
+        /// Threshold β (dimensionless, 0 < β < 1). The seed uses 0.8–0.98. Default 0.98.
+        #[serde(default = "default_beta")]
+        beta: f64,
+    },
+}
+
+fn default_beta() -> f64 {
+    0.98
+}
+
+impl Default for FreeSurfaceRule {
+    fn default() -> Self {
+        FreeSurfaceRule::Koshizuka1996 { beta: 0.98 }
+    }
+}
+
+/// Solid-wall treatment. Either way the boundary is `layers` lines of particles on the lattice outside the
+/// fluid, the first at dx/2 behind the wall surface (so the fluid fills the scene's geometry exactly).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
+pub enum BoundaryMethod {
+    /// The seed's walls (Zheng et al. 2012, after Liu et al.): the first line are wall particles whose density
+    /// follows the continuity equation and which push fluid away with Monaghan's (1994) Lennard-Jones repulsion;
+    /// the lines behind are mirror particles carrying the pressure of their nearest wall particle (Neumann).
+    MirrorParticles {
+        /// Lines of boundary particles, wall line included (≥ 2; enough to cover the 2h support). Default 3.
+        #[serde(default = "default_layers")]
+        layers: u32,
+        /// Repulsion strength D (m²/s²) in `D[(r0/r)^12 − (r0/r)^4] r/r²`, r0 = dx. Default: the largest
+        /// expected speed squared, c0²/100.
+        #[serde(default)]
+        repulsion_m2_s2: Option<f64>,
+    },
+    /// Dynamic boundary particles (Crespo et al. 2007, as in DualSPHysics): every line follows the continuity
+    /// equation and the equation of state; no extra force.
+    DynamicBoundary {
+        /// Lines of boundary particles (≥ 2). Default 3.
+        #[serde(default = "default_layers")]
+        layers: u32,
+    },
+}
+
+fn default_layers() -> u32 {
+    3
+}
+
+impl Default for BoundaryMethod {
+    fn default() -> Self {
+        BoundaryMethod::MirrorParticles {
+            layers: 3,
+            repulsion_m2_s2: None,
+        }
+    }
+}
+
+impl BoundaryMethod {
+    pub fn layers(&self) -> u32 {
+        match *self {
+            BoundaryMethod::MirrorParticles { layers, .. }
+            | BoundaryMethod::DynamicBoundary { layers } => layers,
+        }
+    }
+}
+
+/// Time-step control.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
+pub enum TimeStepControl {
+    /// Variable step (Monaghan & Kos 1999, as in DualSPHysics): `CFL · min(√(h/|a|), h/(c0 + max|h v·r/r²|))`,
+    /// and no more than `0.125 h²/ν` when ν > 0.
+    Adaptive {
+        /// Courant number (dimensionless). Default 0.2.
+        #[serde(default = "default_cfl")]
+        cfl: f64,
+    },
+    /// The seed's constant step. `advance_to` still shortens the last step to land on the requested time.
+    Fixed {
+        /// Time step (s).
+        dt_s: f64,
+    },
+}
+
+fn default_cfl() -> f64 {
+    0.2
+}
+
+impl Default for TimeStepControl {
+    fn default() -> Self {
+        TimeStepControl::Adaptive { cfl: 0.2 }
+    }
+}
+
+/// Time integrator.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema, Default,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// Symplectic position-Verlet predictor–corrector (Leimkuhler et al. 1996; Monaghan 2005), with the
+    /// density update of DualSPHysics. Two force evaluations per step.
+    #[default]
+    Symplectic,
+}

@@ -1,0 +1,19 @@
+//! The physics core: pure, deterministic, no I/O, no clocks. The caller owns time.
+
+pub mod error;
+pub mod flume;
+pub mod kernel;
+pub mod methods;
+pub mod nnps;
+pub mod params;
+pub mod particles;
+pub mod physics;
+pub mod probes;
+
+pub use error::{FailureKind, SimError, Stage};
+pub use flume::{Flume, FlumeStats, StageObserver};
+pub use kernel::{Kernel, KernelKind};
+pub use methods::*;
+pub use params::{FluidBlock, Geometry, Params, Tank, WallId};
+pub use particles::{ParticleKind, Particles};
+pub use probes::{Observation, Probe, ProbeKind};

@@ -1,0 +1,225 @@
+//! Nearest-neighbour particle search (NNPS).
+//!
+//! Every search method sits behind [`NeighbourSearch`] and must return exactly the neighbour set of the brute-force
+//! oracle [`BruteForce`]: for particle `i`, every `j != i` with `dx*dx + dy*dy <= radius*radius`, where
+//! `dx = x[i] - x[j]` and `dy = y[i] - y[j]` are computed in that order (so a pair exactly at the cut-off is a
+//! neighbour for every method alike). The order of indices inside a row is each method's own; it is deterministic.
+
+mod cell_list;
+
+pub use cell_list::CellList;
+
+/// Particle positions handed to a search (struct-of-arrays, metres).
+#[derive(Clone, Copy, Debug)]
+pub struct Points<'a> {
+    pub x: &'a [f64],
+    pub y: &'a [f64],
+}
+
+impl<'a> Points<'a> {
+    pub fn new(x: &'a [f64], y: &'a [f64]) -> Self {
+        assert_eq!(x.len(), y.len(), "x and y must have the same length");
+        Points { x, y }
+    }
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+    /// The one neighbour test every method uses, so that all agree bit for bit at the cut-off.
+    #[inline(always)]
+    pub fn within(&self, i: usize, j: usize, radius_sq: f64) -> bool {
+        let dx = self.x[i] - self.x[j];
+        let dy = self.y[i] - self.y[j];
+        dx * dx + dy * dy <= radius_sq
+    }
+}
+
+/// Neighbour rows in a padded layout: row `i` is `indices[i * width .. i * width + counts[i]]`.
+///
+/// Padded rows let a parallel search fill each row in place (`par_chunks_mut`) with no prefix sum and no
+/// allocation once the buffers have grown to the scene's size.
+#[derive(Clone, Debug, Default)]
+pub struct NeighbourList {
+    width: usize,
+    counts: Vec<u32>,
+    indices: Vec<u32>,
+}
+
+impl NeighbourList {
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// Number of rows (particles).
+    pub fn len(&self) -> usize {
+        self.counts.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.counts.is_empty()
+    }
+    /// Neighbours of particle `i`.
+    #[inline(always)]
+    pub fn row(&self, i: usize) -> &[u32] {
+        let start = i * self.width;
+        &self.indices[start..start + self.counts[i] as usize]
+    }
+    /// Total number of (directed) neighbour pairs.
+    pub fn pairs(&self) -> usize {
+        self.counts.iter().map(|&c| c as usize).sum()
+    }
+    /// Largest row length.
+    pub fn max_row(&self) -> usize {
+        self.counts.iter().copied().max().unwrap_or(0) as usize
+    }
+    /// Row width currently allocated.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+    /// Resize to `n` rows of `width` slots, keeping the allocation where it suffices.
+    pub fn reset(&mut self, n: usize, width: usize) {
+        self.width = width;
+        self.counts.clear();
+        self.counts.resize(n, 0);
+        self.indices.clear();
+        self.indices.resize(n * width, 0);
+    }
+    /// Mutable access for a search filling rows in parallel: `(width, counts, indices)`.
+    pub fn parts_mut(&mut self) -> (usize, &mut [u32], &mut [u32]) {
+        (self.width, &mut self.counts, &mut self.indices)
+    }
+    /// Build from explicit rows (for the simple reference methods).
+    pub fn set_rows(&mut self, rows: &[Vec<u32>]) {
+        let width = rows.iter().map(Vec::len).max().unwrap_or(0);
+        self.reset(rows.len(), width);
+        for (i, r) in rows.iter().enumerate() {
+            self.counts[i] = r.len() as u32;
+            self.indices[i * width..i * width + r.len()].copy_from_slice(r);
+        }
+    }
+    /// Every row sorted ascending: the canonical form for comparing methods.
+    pub fn sorted_rows(&self) -> Vec<Vec<u32>> {
+        (0..self.len())
+            .map(|i| {
+                let mut r = self.row(i).to_vec();
+                r.sort_unstable();
+                r
+            })
+            .collect()
+    }
+}
+
+/// One neighbour search method. Implementations keep their scratch buffers between calls.
+pub trait NeighbourSearch: Send {
+    /// The method's command-line name (e.g. `cell-list`).
+    fn name(&self) -> &'static str;
+    /// Find all neighbours within `radius` (m) of every point and write them to `out`.
+    fn search(&mut self, points: Points<'_>, radius: f64, out: &mut NeighbourList);
+}
+
+/// Brute force over all pairs, O(N²): the oracle every other method is tested against.
+#[derive(Debug, Default)]
+pub struct BruteForce;
+
+impl NeighbourSearch for BruteForce {
+    fn name(&self) -> &'static str {
+        "brute-force"
+    }
+    fn search(&mut self, points: Points<'_>, radius: f64, out: &mut NeighbourList) {
+        let r2 = radius * radius;
+        let n = points.len();
+        let rows: Vec<Vec<u32>> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .filter(|&j| j != i && points.within(i, j, r2))
+                    .map(|j| j as u32)
+                    .collect()
+            })
+            .collect();
+        out.set_rows(&rows);
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod test_sets {
+    /// Deterministic pseudo-random numbers for test layouts (SplitMix64), so tests need no extra crate.
+    pub struct SplitMix(pub u64);
+    impl SplitMix {
+        pub fn next_f64(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^= z >> 31;
+            (z >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// A lattice (pairs exactly at the cut-off when radius is a multiple of the spacing), random points,
+    /// and a tight cluster.
+    pub fn layouts() -> Vec<(&'static str, Vec<f64>, Vec<f64>, f64)> {
+        let mut out = Vec::new();
+        let (mut x, mut y) = (vec![], vec![]);
+        for j in 0..20 {
+            for i in 0..30 {
+                x.push(i as f64 * 0.25);
+                y.push(j as f64 * 0.25);
+            }
+        }
+        out.push(("lattice", x, y, 0.5));
+        let mut rng = SplitMix(7);
+        let (mut x, mut y) = (vec![], vec![]);
+        for _ in 0..700 {
+            x.push(rng.next_f64() * 3.0 - 1.0);
+            y.push(rng.next_f64() * 2.0);
+        }
+        out.push(("random", x, y, 0.17));
+        let (mut x, mut y) = (vec![], vec![]);
+        for _ in 0..500 {
+            x.push(0.3 + rng.next_f64() * 0.01);
+            y.push(-0.2 + rng.next_f64() * 0.01);
+        }
+        for _ in 0..100 {
+            x.push(rng.next_f64() * 5.0);
+            y.push(rng.next_f64() * 5.0);
+        }
+        out.push(("clustered", x, y, 0.05));
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_sets::layouts;
+    use super::*;
+
+    #[test]
+    fn cell_list_matches_brute_force_on_every_layout() {
+        for (name, x, y, radius) in layouts() {
+            let pts = Points::new(&x, &y);
+            let (mut a, mut b) = (NeighbourList::new(), NeighbourList::new());
+            BruteForce.search(pts, radius, &mut a);
+            CellList::new().search(pts, radius, &mut b);
+            assert!(a.pairs() > 0, "{name}: layout has no pairs");
+            assert_eq!(
+                a.sorted_rows(),
+                b.sorted_rows(),
+                "{name}: cell list differs from brute force"
+            );
+        }
+    }
+
+    #[test]
+    fn lattice_pairs_at_the_cut_off_are_neighbours() {
+        // Spacing 0.25, radius 0.5: an interior point has 12 neighbours at r <= 0.5 (4 at 0.25, 4 at 0.354,
+        // 4 at exactly 0.5).
+        let (x, y, r) = {
+            let l = &layouts()[0];
+            (l.1.clone(), l.2.clone(), l.3)
+        };
+        let mut nl = NeighbourList::new();
+        CellList::new().search(Points::new(&x, &y), r, &mut nl);
+        let interior = 10 * 30 + 15;
+        assert_eq!(nl.row(interior).len(), 12);
+    }
+}

@@ -1,0 +1,136 @@
+//! The core's validated inputs. The scene layer builds these once; the core trusts them.
+
+use super::kernel::KernelKind;
+use super::methods::*;
+
+/// Numerical and physical parameters, SI units, already validated and with every default resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params {
+    /// Initial particle spacing dx (m).
+    pub dx_m: f64,
+    /// Smoothing length h (m); the kernel support is 2h.
+    pub h_m: f64,
+    pub kernel: KernelKind,
+    /// Reference density ρ0 (kg/m³).
+    pub rho0_kg_m3: f64,
+    /// Numerical speed of sound c0 (m/s).
+    pub c0_m_s: f64,
+    /// Tait exponent γ.
+    pub gamma: f64,
+    /// Body force per unit mass (m/s²).
+    pub gravity_m_s2: [f64; 2],
+    /// Monaghan (1992) artificial viscosity α (dimensionless, 0 = off).
+    pub artificial_viscosity_alpha: f64,
+    /// Laminar kinematic viscosity ν (m²/s), Lo & Shao (2002) form.
+    pub kinematic_viscosity_m2_s: f64,
+    pub density_diffusion: DensityDiffusion,
+    pub free_surface: FreeSurfaceRule,
+    pub boundary: BoundaryMethod,
+    /// Repulsion strength D (m²/s²) for [`BoundaryMethod::MirrorParticles`], resolved.
+    pub repulsion_m2_s2: f64,
+    pub integrator: Integrator,
+    pub time_step: TimeStepControl,
+    /// A step below this ends the run with [`super::FailureKind::TimeStepCollapse`] (s).
+    pub dt_min_s: f64,
+    /// Allowed density range as multiples of ρ0, `[low, high]`.
+    pub density_bounds: [f64; 2],
+    /// Verlet skin added to the 2h search radius, as a multiple of h.
+    pub search_skin_over_h: f64,
+}
+
+impl Params {
+    /// Tait coefficient B = ρ0 c0² / γ (Pa).
+    pub fn tait_b(&self) -> f64 {
+        self.rho0_kg_m3 * self.c0_m_s * self.c0_m_s / self.gamma
+    }
+    /// Mass of every particle, ρ0 dx² (kg per metre of width).
+    pub fn particle_mass(&self) -> f64 {
+        self.rho0_kg_m3 * self.dx_m * self.dx_m
+    }
+    /// Tait equation of state p(ρ) (Pa).
+    #[inline(always)]
+    pub fn pressure(&self, rho: f64) -> f64 {
+        eos(rho, self.rho0_kg_m3, self.tait_b(), self.gamma)
+    }
+    /// Inverse of the equation of state, ρ(p).
+    pub fn density_at(&self, p: f64) -> f64 {
+        self.rho0_kg_m3 * (1.0 + p / self.tait_b()).max(0.0).powf(1.0 / self.gamma)
+    }
+}
+
+/// Tait: `p = B ((ρ/ρ0)^γ − 1)`; γ = 7 takes the fast integer power.
+#[inline(always)]
+pub fn eos(rho: f64, rho0: f64, b: f64, gamma: f64) -> f64 {
+    let r = rho / rho0;
+    let rg = if gamma == 7.0 {
+        let r2 = r * r;
+        r2 * r2 * r2 * r
+    } else {
+        r.powf(gamma)
+    };
+    b * (rg - 1.0)
+}
+
+/// A rectangular tank: back (left) wall at x = 0, bed at y = 0, right wall at x = `length_m`; open top.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tank {
+    /// Inner length (m).
+    pub length_m: f64,
+    /// Wall height (m); also the top of the domain.
+    pub height_m: f64,
+    /// Whether the right (far) wall exists.
+    pub right_wall: bool,
+}
+
+/// A rectangle of fluid at rest, lower-left corner `(x_m, y_m)`, initialised hydrostatically.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FluidBlock {
+    pub x_m: f64,
+    pub y_m: f64,
+    pub width_m: f64,
+    pub height_m: f64,
+}
+
+/// What the flume contains.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Geometry {
+    pub tank: Tank,
+    pub fluid: Vec<FluidBlock>,
+}
+
+/// The named walls of a tank.
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    Hash,
+    serde::Serialize,
+    serde::Deserialize,
+    schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum WallId {
+    Left,
+    Bed,
+    Right,
+}
+
+impl WallId {
+    /// Outward unit normal (out of the fluid, into the wall).
+    pub fn outward_normal(self) -> [f64; 2] {
+        match self {
+            WallId::Left => [-1.0, 0.0],
+            WallId::Bed => [0.0, -1.0],
+            WallId::Right => [1.0, 0.0],
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            WallId::Left => "left",
+            WallId::Bed => "bed",
+            WallId::Right => "right",
+        }
+    }
+}

@@ -1,0 +1,208 @@
+//! Particles as a struct of arrays, and their initial layout.
+//!
+//! Order: boundary particles first (`0..n_boundary`), of which the evolving ones (`0..n_evolving`: the seed's wall
+//! line, or every DBC line) come first; then fluid (`n_boundary..`). Boundary order never changes, so mirror
+//! parents are plain indices; fluid is re-sorted by cell for locality, carrying `id` along.
+
+use super::methods::BoundaryMethod;
+use super::params::{FluidBlock, Geometry, Params, WallId};
+
+/// What a particle is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum ParticleKind {
+    Fluid,
+    /// Fixed wall particle: density from continuity (the seed's wall line, or any DBC line).
+    Wall,
+    /// The seed's mirror particle: pressure copied from its nearest wall particle.
+    Mirror,
+    /// Moving wavemaker particle (prescribed motion).
+    Paddle,
+}
+
+/// Struct-of-arrays particle state.
+#[derive(Clone, Debug, Default)]
+pub struct Particles {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub vx: Vec<f64>,
+    pub vy: Vec<f64>,
+    pub rho: Vec<f64>,
+    pub p: Vec<f64>,
+    /// Stable identity (the initial index), permuted with the fluid.
+    pub id: Vec<u32>,
+    /// Boundary particles only (`0..n_boundary`): kind, wall and, for mirrors, the evolving parent's index.
+    pub boundary_kind: Vec<ParticleKind>,
+    pub boundary_wall: Vec<WallId>,
+    pub mirror_parent: Vec<u32>,
+    pub n_boundary: usize,
+    pub n_evolving: usize,
+}
+
+impl Particles {
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+    pub fn n_fluid(&self) -> usize {
+        self.len() - self.n_boundary
+    }
+    pub fn kind(&self, i: usize) -> ParticleKind {
+        if i >= self.n_boundary {
+            ParticleKind::Fluid
+        } else {
+            self.boundary_kind[i]
+        }
+    }
+
+    /// Lay out boundary and fluid particles for a geometry, at rest, hydrostatic.
+    pub fn layout(geometry: &Geometry, params: &Params) -> Particles {
+        let dx = params.dx_m;
+        let layers = params.boundary.layers() as i64;
+        let tank = &geometry.tank;
+        // Boundary lattice: cell centres of the band `layers` cells thick outside the tank interior. The bed
+        // spacing is stretched a hair so that an integer number of cells spans the length exactly.
+        let nxi = (tank.length_m / dx).round().max(1.0) as i64;
+        let dxb = tank.length_m / nxi as f64;
+        let nyi = (tank.height_m / dx).round().max(1.0) as i64;
+        let dyb = tank.height_m / nyi as f64;
+        let mut b: Vec<(f64, f64, WallId, i64)> = Vec::new();
+        for k in 0..layers {
+            let off = (k as f64 + 0.5) * dx;
+            for j in 0..nyi {
+                let y = (j as f64 + 0.5) * dyb;
+                b.push((-off, y, WallId::Left, k));
+                if tank.right_wall {
+                    b.push((tank.length_m + off, y, WallId::Right, k));
+                }
+            }
+            for i in 0..nxi {
+                b.push(((i as f64 + 0.5) * dxb, -off, WallId::Bed, k));
+            }
+            // Corners belong to the bed; their line is the larger of the two offsets.
+            for k2 in 0..layers {
+                let layer = k.max(k2);
+                let off2 = (k2 as f64 + 0.5) * dx;
+                b.push((-off, -off2, WallId::Bed, layer));
+                if tank.right_wall {
+                    b.push((tank.length_m + off, -off2, WallId::Bed, layer));
+                }
+            }
+        }
+        let mirror = matches!(params.boundary, BoundaryMethod::MirrorParticles { .. });
+        let evolving = |layer: i64| !mirror || layer == 0;
+        // Evolving first, then mirrors; each group in lattice order (rows of y, then x) for locality.
+        b.sort_by(|p, q| {
+            (!evolving(p.3))
+                .cmp(&!evolving(q.3))
+                .then(p.1.total_cmp(&q.1))
+                .then(p.0.total_cmp(&q.0))
+        });
+        let n_evolving = b.iter().filter(|p| evolving(p.3)).count();
+
+        let mut ps = Particles {
+            n_boundary: b.len(),
+            n_evolving,
+            ..Default::default()
+        };
+        for (i, &(x, y, wall, layer)) in b.iter().enumerate() {
+            ps.push(x, y);
+            ps.boundary_kind.push(if evolving(layer) {
+                ParticleKind::Wall
+            } else {
+                ParticleKind::Mirror
+            });
+            ps.boundary_wall.push(wall);
+            ps.mirror_parent.push(i as u32);
+        }
+        // Each mirror copies its nearest wall particle (ties: the lower index). Done once, O(mirrors × walls).
+        for i in n_evolving..ps.n_boundary {
+            let mut best = (f64::MAX, 0u32);
+            for j in 0..n_evolving {
+                let d = (ps.x[i] - ps.x[j]).powi(2) + (ps.y[i] - ps.y[j]).powi(2);
+                if d < best.0 {
+                    best = (d, j as u32);
+                }
+            }
+            ps.mirror_parent[i] = best.1;
+        }
+
+        let g = (params.gravity_m_s2[0].powi(2) + params.gravity_m_s2[1].powi(2)).sqrt();
+        for block in &geometry.fluid {
+            ps.fill_block(block, dx, params, g);
+        }
+        ps.init_boundary_hydrostatic(params);
+        ps
+    }
+
+    fn push(&mut self, x: f64, y: f64) {
+        self.id.push(self.x.len() as u32);
+        self.x.push(x);
+        self.y.push(y);
+        self.vx.push(0.0);
+        self.vy.push(0.0);
+        self.rho.push(0.0);
+        self.p.push(0.0);
+    }
+
+    fn fill_block(&mut self, block: &FluidBlock, dx: f64, params: &Params, g: f64) {
+        let nx = (block.width_m / dx).round().max(1.0) as usize;
+        let ny = (block.height_m / dx).round().max(1.0) as usize;
+        let top = block.y_m + ny as f64 * dx;
+        for j in 0..ny {
+            let y = block.y_m + (j as f64 + 0.5) * dx;
+            let p = params.rho0_kg_m3 * g * (top - y);
+            for i in 0..nx {
+                let x = block.x_m + (i as f64 + 0.5) * dx;
+                self.push(x, y);
+                let k = self.len() - 1;
+                self.rho[k] = params.density_at(p);
+                self.p[k] = p;
+            }
+        }
+    }
+
+    /// Boundary particles start at the hydrostatic pressure of the nearest fluid particle, carried to their own
+    /// depth, so a resting tank starts in equilibrium. Boundary particles farther than the support plus the
+    /// boundary's thickness from any fluid start at ρ0. Mirrors then copy their parents.
+    fn init_boundary_hydrostatic(&mut self, params: &Params) {
+        let reach = 2.0 * params.h_m + params.boundary.layers() as f64 * params.dx_m;
+        let reach2 = reach * reach;
+        let (gx, gy) = (params.gravity_m_s2[0], params.gravity_m_s2[1]);
+        let nb = self.n_boundary;
+        let mut cells = super::nnps::CellList::new();
+        let pts = super::nnps::Points::new(&self.x, &self.y);
+        cells.build(pts, reach);
+        let mut p_b = vec![0.0; nb];
+        for (i, pb) in p_b.iter_mut().enumerate().take(self.n_evolving) {
+            let mut best = (f64::MAX, usize::MAX);
+            cells.for_each_candidate(self.x[i], self.y[i], |j| {
+                if j >= nb {
+                    let d = (self.x[i] - self.x[j]).powi(2) + (self.y[i] - self.y[j]).powi(2);
+                    if d <= reach2 && d < best.0 {
+                        best = (d, j);
+                    }
+                }
+            });
+            if best.1 != usize::MAX {
+                let j = best.1;
+                // p_b = p_f + ρ0 g·(r_b − r_f)
+                *pb = (self.p[j]
+                    + params.rho0_kg_m3
+                        * (gx * (self.x[i] - self.x[j]) + gy * (self.y[i] - self.y[j])))
+                    .max(0.0);
+            }
+        }
+        for i in 0..nb {
+            let src = if i < self.n_evolving {
+                i
+            } else {
+                self.mirror_parent[i] as usize
+            };
+            self.p[i] = p_b[src];
+            self.rho[i] = params.density_at(p_b[src]);
+        }
+    }
+}

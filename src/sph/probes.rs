@@ -1,0 +1,139 @@
+//! Probes: what a flume reports. Each reads the current state only; none changes it.
+
+use super::flume::Flume;
+use super::params::WallId;
+use serde::Serialize;
+
+/// What a probe measures.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum ProbeKind {
+    /// Surge front (m): x of the leading fluid particle within 2h of the bed, from the back (left) wall, plus
+    /// dx/2 so that it is the fluid's edge (the column's width at t = 0).
+    SurgeFront,
+    /// Column height (m) at the back wall: y of the highest fluid particle within 2h of the left wall, plus dx/2.
+    ColumnHeight,
+    /// Pressure (Pa) at a point: Shepard interpolation of fluid pressures within 2h, each carried to the point
+    /// hydrostatically, `p_b + ρ_b g·(r − r_b)` (after Adami et al. 2012), so a point on a wall reads the wall
+    /// pressure and not that of the fluid half a support away. 0 when no fluid is within reach.
+    Pressure { x_m: f64, y_m: f64 },
+    /// Normal force of the fluid on a wall (N per metre of flume width), positive pushing into the wall: the sum
+    /// of every fluid–wall pair force (pressure, viscosity, repulsion) on that wall's boundary particles.
+    WallForce { wall: WallId },
+}
+
+/// A named probe.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Probe {
+    pub name: String,
+    #[serde(flatten)]
+    pub kind: ProbeKind,
+}
+
+impl Probe {
+    /// A reference point for listings: the measuring point, or the wall's origin.
+    pub fn location(&self) -> (Option<f64>, Option<f64>) {
+        match self.kind {
+            ProbeKind::Pressure { x_m, y_m } => (Some(x_m), Some(y_m)),
+            ProbeKind::SurgeFront => (None, Some(0.0)),
+            ProbeKind::ColumnHeight => (Some(0.0), None),
+            ProbeKind::WallForce { .. } => (None, None),
+        }
+    }
+    pub fn kind_name(&self) -> &'static str {
+        match self.kind {
+            ProbeKind::SurgeFront => "surge_front",
+            ProbeKind::ColumnHeight => "column_height",
+            ProbeKind::Pressure { .. } => "pressure",
+            ProbeKind::WallForce { .. } => "wall_force",
+        }
+    }
+}
+
+/// The probes' values at one time.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Observation {
+    pub t_s: f64,
+    pub values: Vec<f64>,
+}
+
+impl Flume {
+    /// Evaluate every probe now.
+    pub fn observe(&self, probes: &[Probe]) -> Observation {
+        Observation {
+            t_s: self.time(),
+            values: probes.iter().map(|p| self.measure(&p.kind)).collect(),
+        }
+    }
+
+    /// Evaluate one probe now.
+    pub fn measure(&self, kind: &ProbeKind) -> f64 {
+        let ps = self.particles();
+        let fluid = ps.n_boundary..ps.len();
+        let (dx, h) = (self.params().dx_m, self.params().h_m);
+        let band = 2.0 * h;
+        match *kind {
+            ProbeKind::SurgeFront => fluid
+                .filter(|&i| ps.y[i] < band)
+                .map(|i| ps.x[i] + 0.5 * dx)
+                .fold(f64::NAN, f64::max),
+            ProbeKind::ColumnHeight => fluid
+                .filter(|&i| ps.x[i] < band)
+                .map(|i| ps.y[i] + 0.5 * dx)
+                .fold(f64::NAN, f64::max),
+            ProbeKind::Pressure { x_m, y_m } => self.pressure_at(x_m, y_m),
+            ProbeKind::WallForce { wall } => self.wall_force(wall),
+        }
+    }
+
+    fn pressure_at(&self, px: f64, py: f64) -> f64 {
+        let ps = self.particles();
+        let nb = ps.n_boundary;
+        let k = self.model().kernel();
+        let r2max = k.support() * k.support();
+        let [gx, gy] = self.params().gravity_m_s2;
+        let m = self.params().particle_mass();
+        let (mut num, mut den) = (0.0, 0.0);
+        // The cell list was built with a radius above 2h + the particles' travel since, so its 3×3 cells hold
+        // every fluid particle now within 2h of the point. Candidates come in cell order: a fixed sum order.
+        self.cells().for_each_candidate(px, py, |j| {
+            if j < nb {
+                return;
+            }
+            let (dx, dy) = (px - ps.x[j], py - ps.y[j]);
+            let r2 = dx * dx + dy * dy;
+            if r2 < r2max {
+                let wv = k.w(r2.sqrt()) * m / ps.rho[j];
+                num += wv * (ps.p[j] + ps.rho[j] * (gx * dx + gy * dy));
+                den += wv;
+            }
+        });
+        if den > 0.0 {
+            num / den
+        } else {
+            0.0
+        }
+    }
+
+    fn wall_force(&self, wall: WallId) -> f64 {
+        let ps = self.particles();
+        let nb = ps.n_boundary;
+        let m = self.params().particle_mass();
+        let (mut fx, mut fy) = (0.0, 0.0);
+        for b in (0..nb).filter(|&b| ps.boundary_wall[b] == wall) {
+            for &a in self.neighbours().row(b) {
+                let a = a as usize;
+                if a < nb {
+                    continue;
+                }
+                let pa = ps.p[a] / (ps.rho[a] * ps.rho[a]);
+                let t = self.model().fluid_pair(ps, a, b, pa);
+                // The wall feels the opposite of what fluid particle a feels from b.
+                fx -= m * t.ax;
+                fy -= m * t.ay;
+            }
+        }
+        let n = wall.outward_normal();
+        fx * n[0] + fy * n[1]
+    }
+}

@@ -1,0 +1,172 @@
+//! Validation against published experiments and analytical solutions in `../shared/reference/`.
+//! Each test prints its measured error; tolerances are the issue's, never widened to pass.
+
+use sphflume::scene::Scene;
+use sphflume::sph::{Flume, ProbeKind};
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn reference(rel: &str) -> String {
+    let p = root().join("../shared/reference").join(rel);
+    std::fs::read_to_string(&p).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e} (the reference data live in ../shared)",
+            p.display()
+        )
+    })
+}
+
+/// `(T, Z)` points of a Martin & Moyce table. The n² = 1 file lists up to three transcriptions of T per Z:
+/// their mean is used, as its header says.
+fn martin_moyce(rel: &str, t_first: bool) -> Vec<(f64, f64)> {
+    reference(rel)
+        .lines()
+        .filter(|l| !l.starts_with('#') && l.chars().next().is_some_and(|c| c.is_ascii_digit()))
+        .map(|l| {
+            let v: Vec<Option<f64>> = l.split(',').map(|s| s.trim().parse().ok()).collect();
+            if t_first {
+                (v[0].unwrap(), v[1].unwrap())
+            } else {
+                let ts: Vec<f64> = v[1..].iter().flatten().copied().collect();
+                (ts.iter().sum::<f64>() / ts.len() as f64, v[0].unwrap())
+            }
+        })
+        .collect()
+}
+
+/// Run a dam-break scene, sampling the surge front; return `(T, Z)` with `T = n t √(g/a)`, `Z = front/a`.
+fn simulate_front(scene: &Path, n2: f64) -> (Vec<(f64, f64)>, f64) {
+    let scene = Scene::load(scene, &[]).expect("scene loads");
+    let a = scene.geometry.fluid[0].width_m;
+    let g = 9.81;
+    let t_scale = (n2 * g / a).sqrt();
+    let mut flume = Flume::new(scene.params.clone(), scene.geometry.clone());
+    let mut out = vec![];
+    let dt_out = 0.02 / t_scale; // every 0.02 in T
+    let mut k = 0;
+    while (k as f64) * dt_out * t_scale <= 3.4 {
+        flume.advance_to(k as f64 * dt_out).expect("dam break runs");
+        out.push((
+            flume.time() * t_scale,
+            flume.measure(&ProbeKind::SurgeFront) / a,
+        ));
+        k += 1;
+    }
+    (out, a)
+}
+
+fn interp(series: &[(f64, f64)], t: f64) -> f64 {
+    let i = series
+        .partition_point(|p| p.0 <= t)
+        .clamp(1, series.len() - 1);
+    let (p, q) = (series[i - 1], series[i]);
+    p.1 + (q.1 - p.1) * (t - p.0) / (q.0 - p.0)
+}
+
+/// RMS of the relative front error over 0.8 ≤ T ≤ 3, with the simulated clock delayed by `shift` (the lab gate
+/// takes time to lift: the reference README's 0.1–0.2 in T).
+fn rms_error(sim: &[(f64, f64)], exp: &[(f64, f64)], shift: f64) -> f64 {
+    let e: Vec<f64> = exp
+        .iter()
+        .filter(|(t, _)| (0.8..=3.0).contains(t))
+        .map(|&(t, z)| (interp(sim, t - shift) - z) / z)
+        .collect();
+    (e.iter().map(|x| x * x).sum::<f64>() / e.len() as f64).sqrt()
+}
+
+/// The gate shift in [0, 0.2] (steps of 0.01) that fits best, and the error there.
+fn best_shift(sim: &[(f64, f64)], exp: &[(f64, f64)]) -> (f64, f64, f64) {
+    let unshifted = rms_error(sim, exp, 0.0);
+    let (s, e) = (0..=20)
+        .map(|k| k as f64 * 0.01)
+        .map(|s| (s, rms_error(sim, exp, s)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap();
+    (s, e, unshifted)
+}
+
+#[test]
+fn dam_break_square_column_front_matches_martin_moyce() {
+    let (sim, _) = simulate_front(
+        &root().join("examples/scenes/dam_break_martin_moyce.toml"),
+        1.0,
+    );
+    let exp = martin_moyce("dam_break/martin_moyce_1952_n1_front.csv", false);
+    let (shift, err, unshifted) = best_shift(&sim, &exp);
+    println!(
+        "n² = 1: surge-front RMS error {:.2} % with gate shift ΔT = {shift:.2} ({:.2} % unshifted)",
+        100.0 * err,
+        100.0 * unshifted
+    );
+    assert!(err <= 0.05, "RMS error {:.2} % > 5 %", 100.0 * err);
+}
+
+#[test]
+fn dam_break_seed_column_front_matches_martin_moyce_table_2() {
+    let (sim, _) = simulate_front(
+        &root().join("examples/scenes/dam_break_zheng2012.toml"),
+        2.0,
+    );
+    let exp = martin_moyce("dam_break/martin_moyce_1952_n2_front.csv", true);
+    let (shift, err, unshifted) = best_shift(&sim, &exp);
+    println!(
+        "n² = 2: surge-front RMS error {:.2} % with gate shift ΔT = {shift:.2} ({:.2} % unshifted)",
+        100.0 * err,
+        100.0 * unshifted
+    );
+    assert!(err <= 0.05, "RMS error {:.2} % > 5 %", 100.0 * err);
+}
+
+/// A tank of still water: after settling, the bed pressure is ρgh within 2 % and no particle drifts more than
+/// 0.1 dx in 1 s.
+#[test]
+fn still_water_column_is_hydrostatic_and_still() {
+    let text = r#"
+        [run]
+        end_time_s = 1.5
+        [sph]
+        dx_m = 0.005
+        [tank]
+        length_m = 0.2
+        height_m = 0.3
+        [[fluid]]
+        width_m = 0.2
+        height_m = 0.2
+        [[probes]]
+        name = "p_bed"
+        kind = "pressure"
+        x_m = 0.1
+        y_m = 0.0
+    "#;
+    let scene = Scene::from_text(Path::new("still_water.toml"), text, &[]).unwrap();
+    let depth = 0.2;
+    let rho_g_h = scene.params.rho0_kg_m3 * 9.81 * depth;
+    let mut flume = Flume::new(scene.params.clone(), scene.geometry.clone());
+    let settle = 0.5;
+    flume.advance_to(settle).expect("settles");
+    let positions = |f: &Flume| {
+        let ps = f.particles();
+        let mut v: Vec<(u32, f64, f64)> = (ps.n_boundary..ps.len())
+            .map(|i| (ps.id[i], ps.x[i], ps.y[i]))
+            .collect();
+        v.sort_by_key(|p| p.0);
+        v
+    };
+    let before = positions(&flume);
+    flume.advance_to(settle + 1.0).expect("stays still");
+    let after = positions(&flume);
+    let drift = before
+        .iter()
+        .zip(&after)
+        .map(|(a, b)| (a.1 - b.1).hypot(a.2 - b.2))
+        .fold(0.0, f64::max);
+    let p_bed = flume.observe(&scene.probes).values[0];
+    let p_err = (p_bed - rho_g_h).abs() / rho_g_h;
+    let dx = scene.params.dx_m;
+    println!("still water: bed pressure {p_bed:.1} Pa vs ρgh {rho_g_h:.1} Pa ({:.2} %), largest drift in 1 s {:.4} dx", 100.0 * p_err, drift / dx);
+    assert!(p_err <= 0.02, "bed pressure off by {:.2} %", 100.0 * p_err);
+    assert!(drift <= 0.1 * dx, "a particle drifted {:.4} dx", drift / dx);
+}
