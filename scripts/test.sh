@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Runs every test of sphflume on a fresh machine: builds the workspace once (dev profile, physics optimised),
+# runs the Rust tests, then creates .venv with the pinned Python test requirements and runs the Python tests
+# against the real binary.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
+
+echo "== cargo build (dev profile, all targets)"
+cargo build --workspace --all-targets --locked
+echo "== cargo test"
+# --nocapture so the validation tests' measured errors appear in the log.
+cargo test --workspace --locked -- --nocapture
+
+echo "== Python tests"
+if [ ! -x .venv/bin/python ]; then
+  python3 -m venv .venv
+fi
+.venv/bin/pip install --quiet --disable-pip-version-check -r requirements-test.txt
+SPHFLUME_BIN="$PWD/target/debug/sphflume" .venv/bin/python -m pytest -q tests/python

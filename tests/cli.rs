@@ -1,0 +1,223 @@
+//! The real `sphflume` binary: outputs, overrides, bad input, failures, and bit-identical results across
+//! thread counts.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_sphflume"))
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sphflume-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("the binary runs")
+}
+
+fn seed_scene() -> String {
+    root()
+        .join("examples/scenes/dam_break_zheng2012.toml")
+        .display()
+        .to_string()
+}
+
+#[test]
+fn run_writes_series_and_summary() {
+    let out = tmp("run");
+    let o = run(&[
+        "run",
+        &seed_scene(),
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "run.end_time_s=0.02",
+        "--set",
+        "run.output_interval_s=0.005",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("series.csv") && stdout.contains("summary.json"),
+        "{stdout}"
+    );
+    let csv = std::fs::read_to_string(out.join("series.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("t,front,column_height,p_bed_back,force_left")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 5);
+    assert_eq!(
+        rows.iter().map(|r| r[0]).collect::<Vec<_>>(),
+        vec![0.0, 0.005, 0.01, 0.015, 0.02]
+    );
+    assert_eq!(rows[0][1], 0.1, "front starts at the column's width");
+    assert!(rows[4][1] > 0.1, "the front advances");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "particles",
+        "fluid_particles",
+        "steps",
+        "sim_time_s",
+        "wall_time_s",
+        "particle_steps_per_s",
+        "threads",
+        "probes",
+    ] {
+        assert!(s.get(key).is_some(), "summary lacks {key}");
+    }
+    assert_eq!(s["fluid_particles"], 800);
+    assert_eq!(s["sim_time_s"], 0.02);
+    assert_eq!(s["probes"][0]["name"], "front");
+    assert_eq!(s["probes"][0]["kind"], "surge_front");
+    assert!(!out.join("series.csv.partial").exists());
+}
+
+#[test]
+fn same_scene_gives_bit_identical_series_on_one_and_two_threads_and_run_to_run() {
+    let mut series = vec![];
+    for (k, threads) in ["1", "2", "2"].iter().enumerate() {
+        let out = tmp(&format!("det{k}"));
+        let o = run(&[
+            "run",
+            &seed_scene(),
+            "--out",
+            out.to_str().unwrap(),
+            "--threads",
+            threads,
+            "--set",
+            "run.end_time_s=0.05",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        series.push(std::fs::read(out.join("series.csv")).unwrap());
+    }
+    assert!(series[0].len() > 1000);
+    assert!(series[0] == series[1], "1 and 2 threads differ");
+    assert!(series[1] == series[2], "two runs on 2 threads differ");
+}
+
+fn assert_nothing_finished(out: &Path) {
+    assert!(
+        !out.join("series.csv").exists(),
+        "a series.csv that looks finished"
+    );
+    assert!(
+        !out.join("summary.json").exists(),
+        "a summary.json that looks finished"
+    );
+}
+
+#[test]
+fn bad_scene_exits_nonzero_naming_file_and_field_and_writes_nothing_finished() {
+    let out = tmp("bad");
+    let scene = out.join("bad.toml");
+    let text = std::fs::read_to_string(seed_scene())
+        .unwrap()
+        .replace("dx_m = 0.005", "dx_m = -0.005");
+    std::fs::write(&scene, text).unwrap();
+    let o = run(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out.join("o").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("bad.toml") && err.contains("sph.dx_m") && err.contains("positive"),
+        "{err}"
+    );
+    assert_nothing_finished(&out.join("o"));
+
+    std::fs::write(&scene, "[run]\nend_time_s = 1\n[tank]\nlength_m = 1\n").unwrap();
+    let o = run(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out.join("o").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("bad.toml") && err.contains("height_m"),
+        "{err}"
+    );
+
+    let o = run(&["run", out.join("missing.toml").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("missing.toml"));
+}
+
+#[test]
+fn a_blow_up_exits_nonzero_with_failure_json_and_partial_series() {
+    let out = tmp("blowup");
+    // The old finished outputs of an earlier run must not survive a failed one.
+    std::fs::write(out.join("summary.json"), "{}").unwrap();
+    let o = run(&[
+        "run",
+        &seed_scene(),
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "sph.time_step={method=\"fixed\",dt_s=0.01}",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(err.contains("simulation failed at t ="), "{err}");
+    assert_nothing_finished(&out);
+    let f: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("failure.json")).unwrap()).unwrap();
+    assert!(
+        f["time_s"].is_number() && f["stage"].is_string() && f["failure"]["kind"].is_string(),
+        "{f}"
+    );
+    assert!(out.join("series.csv.partial").exists());
+}
+
+#[test]
+fn set_overrides_change_the_run() {
+    let out = tmp("set");
+    let o = run(&[
+        "run",
+        &seed_scene(),
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "run.end_time_s=0.005",
+        "--set",
+        "sph.dx_m=0.01",
+        "--set",
+        "sph.boundary.method=\"dynamic_boundary\"",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["fluid_particles"], 200);
+    assert_eq!(s["dx_m"], 0.01);
+}
+
+#[test]
+fn help_explains_the_commands() {
+    let o = run(&["run", "--help"]);
+    let h = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success());
+    for word in ["--out", "--threads", "--set", "series.csv", "summary.json"] {
+        assert!(h.contains(word), "run --help lacks {word}");
+    }
+    let o = run(&["check", &seed_scene()]);
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stdout).contains("valid"));
+}
