@@ -6,8 +6,43 @@
 //! neighbour for every method alike). The order of indices inside a row is each method's own; it is deterministic.
 
 mod cell_list;
+mod direct;
+mod iops;
+mod link_list;
+#[cfg(test)]
+mod oracle_tests;
+mod tree;
 
 pub use cell_list::CellList;
+pub use direct::Direct;
+pub use iops::{Iops, IopsDirect};
+pub use link_list::LinkList;
+pub use tree::Tree;
+
+/// Every search method's command-line name, production first.
+pub const METHODS: &[&str] = &[
+    "cell-list",
+    "link-list",
+    "tree",
+    "iops-direct",
+    "iops",
+    "direct",
+    "brute-force",
+];
+
+/// The search method called `name` (one of [`METHODS`]), freshly constructed.
+pub fn by_name(name: &str) -> Option<Box<dyn NeighbourSearch>> {
+    Some(match name {
+        "cell-list" => Box::new(CellList::new()),
+        "link-list" => Box::new(LinkList::default()),
+        "tree" => Box::new(Tree::default()),
+        "iops-direct" => Box::new(IopsDirect::default()),
+        "iops" => Box::new(Iops::default()),
+        "direct" => Box::new(Direct),
+        "brute-force" => Box::new(BruteForce),
+        _ => return None,
+    })
+}
 
 /// Particle positions handed to a search (struct-of-arrays, metres).
 #[derive(Clone, Copy, Debug)]
