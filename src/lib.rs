@@ -6,6 +6,7 @@
 //! - [`bench`]: throughput measurements.
 
 pub mod bench;
+pub mod nnps_bench;
 pub mod run;
 pub mod scene;
 pub mod sph;

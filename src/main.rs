@@ -48,6 +48,9 @@ enum Command {
     /// Measure throughput.
     #[command(subcommand)]
     Bench(BenchCommand),
+    /// Draw charts (SVG).
+    #[command(subcommand)]
+    Chart(ChartCommand),
 }
 
 #[derive(Subcommand)]
@@ -72,6 +75,33 @@ enum BenchCommand {
         /// One JSON object per line instead of a table.
         #[arg(long)]
         json: bool,
+    },
+    /// Median time of one neighbour search (after a warm-up) by one method on a synthetic layout.
+    Nnps {
+        /// Number of points.
+        #[arg(long)]
+        n: usize,
+        /// Search method (cell-list, link-list, tree, iops-direct, iops, direct, brute-force).
+        #[arg(long)]
+        method: String,
+        /// Point layout: uniform or dambreak.
+        #[arg(long, default_value = "uniform")]
+        layout: String,
+        /// Print one JSON object instead of a line.
+        #[arg(long)]
+        json: bool,
+        /// Timed searches (the median is reported).
+        #[arg(long, default_value_t = 5)]
+        repeats: usize,
+    },
+}
+
+#[derive(Subcommand)]
+enum ChartCommand {
+    /// Time of one neighbour search against N, log-log, every method (after the seed's Figure 2).
+    Nnps {
+        #[arg(long, default_value = "docs/nnps_search_time.svg")]
+        out: PathBuf,
     },
 }
 
@@ -210,5 +240,31 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
+        Command::Bench(BenchCommand::Nnps {
+            n,
+            method,
+            layout,
+            json,
+            repeats,
+        }) => match sphflume::nnps_bench::measure(&method, &layout, n, repeats) {
+            Ok(r) => {
+                match json {
+                    true => println!("{}", serde_json::to_string(&r).expect("serialises")),
+                    false => println!("{}", r.line()),
+                }
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(2)
+            }
+        },
+        Command::Chart(ChartCommand::Nnps { out }) => match sphflume::nnps_bench::chart_cli(&out) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(3)
+            }
+        },
     }
 }
