@@ -274,11 +274,24 @@ pub fn measure_curves(mut progress: impl FnMut(&NnpsResult)) -> Vec<Curve> {
 /// and print each method's slope from 10k to 1M and its time at N = 205,000.
 pub fn chart_cli(out: &Path) -> Result<(), String> {
     let threads = rayon::current_num_threads();
-    eprintln!("measuring on {threads} threads (uniform layout)...");
+    // Other work on the machine skews the timings: record the load average around the run.
+    let load = || {
+        std::fs::read_to_string("/proc/loadavg")
+            .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+            .unwrap_or_else(|_| "unknown".into())
+    };
+    let load_before = load();
+    eprintln!("measuring on {threads} threads (uniform layout), load average {load_before}...");
     let curves = measure_curves(|r| eprintln!("  {}", r.line()));
+    let load_after = load();
     write_chart(&curves, threads, out)?;
     let data = out.with_extension("json");
-    let json = serde_json::json!({ "threads": threads, "curves": curves });
+    let json = serde_json::json!({
+        "threads": threads,
+        "load_average_before": load_before,
+        "load_average_after": load_after,
+        "curves": curves,
+    });
     std::fs::write(
         &data,
         serde_json::to_string_pretty(&json).expect("serialises"),
@@ -299,6 +312,7 @@ pub fn chart_cli(out: &Path) -> Result<(), String> {
             c.method
         );
     }
+    println!("load average (1, 5, 15 min) before {load_before}, after {load_after}");
     println!("chart: {}", out.display());
     println!("data: {}", data.display());
     Ok(())
