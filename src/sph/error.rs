@@ -8,12 +8,12 @@ use std::fmt;
 pub enum Stage {
     /// Rebuild the Verlet neighbour list (and re-sort fluid by cell) when particles have moved far enough.
     Neighbours,
-    /// Equation of state, and mirror particles copying their wall particle.
-    Pressure,
     /// Pair interactions at the start of the step, and the time step.
     Forces,
     /// Half-step prediction.
     Predict,
+    /// Equation of state, and mirror particles copying their wall particle (at the half step and the end).
+    Pressure,
     /// Pair interactions at the half step.
     ForcesHalf,
     /// Full-step correction, free-surface rule, boundary density floor.
@@ -25,9 +25,9 @@ pub enum Stage {
 impl Stage {
     pub const ALL: [Stage; 7] = [
         Stage::Neighbours,
-        Stage::Pressure,
         Stage::Forces,
         Stage::Predict,
+        Stage::Pressure,
         Stage::ForcesHalf,
         Stage::Correct,
         Stage::Check,

@@ -5,7 +5,7 @@ use super::methods::{FreeSurfaceRule, TimeStepControl};
 use super::nnps::{CellList, NeighbourList, Points};
 use super::params::{eos, Geometry, Params};
 use super::particles::Particles;
-use super::physics::{PairModel, RateStats, Rates};
+use super::physics::{pack, PairModel, PairState, RateStats, Rates};
 use rayon::prelude::*;
 
 /// Told when each stage of a step begins and ends, e.g. to time it. The core reads no clock itself.
@@ -36,6 +36,8 @@ pub struct Flume {
     model: PairModel,
     ps: Particles,
     rates: Rates,
+    /// Packed copy of the state for the pair loop, refreshed with the pressure.
+    packed: Vec<PairState>,
     // State at the start of the step (symplectic scheme).
     x0: Vec<f64>,
     y0: Vec<f64>,
@@ -80,6 +82,7 @@ impl Flume {
         let mut f = Flume {
             model,
             rates,
+            packed: Vec::with_capacity(n),
             x0: vec![0.0; n],
             y0: vec![0.0; n],
             vx0: vec![0.0; n],
@@ -193,22 +196,18 @@ impl Flume {
                 self.rebuild_neighbours();
             }
         });
-        // 2. Pressure from density; mirrors copy their wall particle.
-        timed(obs, Stage::Pressure, || self.update_pressure());
-        // 3. Rates at the start of the step, and the step size.
-        let stats = timed(obs, Stage::Forces, || {
-            self.model.rates(&self.ps, &self.nl, &mut self.rates)
-        });
+        // 2. Rates at the start of the step (pressure is current: stage 6 of the last step), and the step size.
+        let stats = timed(obs, Stage::Forces, || self.rates());
         let (dt, lands) = self.choose_dt(stats, t_limit_s)?;
-        // 4. Predictor: half a step.
+        // 3. Predictor: half a step.
         timed(obs, Stage::Predict, || self.predict(dt));
-        // 5. Pressure and rates at the half step.
+        // 4. Pressure and rates at the half step.
         timed(obs, Stage::Pressure, || self.update_pressure());
-        timed(obs, Stage::ForcesHalf, || {
-            self.model.rates(&self.ps, &self.nl, &mut self.rates)
-        });
-        // 6. Corrector: the full step.
+        timed(obs, Stage::ForcesHalf, || self.rates());
+        // 5. Corrector: the full step.
         timed(obs, Stage::Correct, || self.correct(dt));
+        // 6. Pressure of the new state, so that what probes read is consistent.
+        timed(obs, Stage::Pressure, || self.update_pressure());
         self.time_s = if lands { t_limit_s } else { self.time_s + dt };
         self.stats.steps += 1;
         self.stats.last_dt_s = dt;
@@ -350,6 +349,13 @@ impl Flume {
         }
     }
 
+    /// Pack the current state and compute the rates from it.
+    fn rates(&mut self) -> RateStats {
+        pack(&self.ps, &mut self.packed);
+        self.model
+            .rates(&self.ps, &self.packed, &self.nl, &mut self.rates)
+    }
+
     fn predict(&mut self, dt: f64) {
         let half = 0.5 * dt;
         let ps = &mut self.ps;
@@ -461,20 +467,31 @@ impl Flume {
             }
             None
         };
-        let found = (0..ps.len())
+        // One pass over the fluid: the lowest bad index (a deterministic choice) and the top speed; then the
+        // few evolving boundary particles.
+        let (first_bad, v2max) = (nb..ps.len())
             .into_par_iter()
             .with_min_len(4096)
-            .filter(|&i| i < ps.n_evolving || i >= nb)
-            .find_map_first(|i| bad(i).map(|f| (i, f)));
-        if let Some((i, f)) = found {
-            return Err(self.error(Stage::Check, Some(i), f));
+            .fold(
+                || (usize::MAX, 0.0f64),
+                |(first, v2), i| {
+                    let first = if first == usize::MAX && bad(i).is_some() {
+                        i
+                    } else {
+                        first
+                    };
+                    (first, v2.max(ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i]))
+                },
+            )
+            .reduce(|| (usize::MAX, 0.0), |a, b| (a.0.min(b.0), a.1.max(b.1)));
+        let first_bad = (0..ps.n_evolving)
+            .find(|&i| bad(i).is_some())
+            .unwrap_or(first_bad);
+        if first_bad != usize::MAX {
+            let f = bad(first_bad).expect("found bad above");
+            return Err(self.error(Stage::Check, Some(first_bad), f));
         }
-        self.max_speed = (nb..ps.len())
-            .into_par_iter()
-            .with_min_len(4096)
-            .map(|i| ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i])
-            .reduce(|| 0.0, f64::max)
-            .sqrt();
+        self.max_speed = v2max.sqrt();
         Ok(())
     }
 }

@@ -77,6 +77,26 @@ impl Kernel {
         }
     }
 
+    /// F(r) = (dW/dr)/r (1/m⁴) given r and 1/r, without branches (the pair loop's form): zero at and beyond
+    /// the support. The cubic spline is written as `σ((2−q)₊³/4 − (1−q)₊³)`, which is the piecewise form.
+    #[inline(always)]
+    pub fn f_branchless(&self, r: f64, inv_r: f64) -> f64 {
+        let q = r * self.inv_h;
+        let s = self.sigma * self.inv_h * self.inv_h;
+        match self.kind {
+            KernelKind::CubicSpline => {
+                let t1 = (1.0 - q).max(0.0);
+                let t2 = (2.0 - q).max(0.0);
+                // (dW/dq)/q with dW/dq = σ(3 t1² − 0.75 t2²); 1/q = h/r.
+                s * (3.0 * t1 * t1 - 0.75 * t2 * t2) * (self.h * inv_r)
+            }
+            KernelKind::WendlandC2 => {
+                let t = (1.0 - 0.5 * q).max(0.0);
+                -5.0 * s * t * t * t
+            }
+        }
+    }
+
     /// F(r) = (dW/dr)/r (1/m⁴); zero outside the support. Valid at r = 0 (finite limit).
     #[inline(always)]
     pub fn f(&self, r: f64) -> f64 {
@@ -144,6 +164,11 @@ mod tests {
             }
             assert_eq!(k.w(k.support()), 0.0);
             assert_eq!(k.f(k.support()), 0.0);
+            assert_eq!(k.f_branchless(k.support(), 1.0 / k.support()), 0.0);
+            assert_eq!(
+                k.f_branchless(1.5 * k.support(), 1.0 / (1.5 * k.support())),
+                0.0
+            );
         }
     }
 }

@@ -25,6 +25,43 @@ impl Rates {
     }
 }
 
+/// One particle's state as the pair loop reads it, packed into one 64-byte cache line so that a neighbour costs
+/// one memory access instead of six (struct-of-arrays stays the storage; this is rebuilt each force pass).
+#[derive(Clone, Copy, Debug, Default)]
+#[repr(C, align(64))]
+pub struct PairState {
+    pub x: f64,
+    pub y: f64,
+    pub vx: f64,
+    pub vy: f64,
+    pub rho: f64,
+    /// p / ρ² (m²/s² per kg/m³... i.e. Pa·m⁶/kg²)
+    pub p_over_rho2: f64,
+    /// 1 / ρ (m³/kg)
+    pub inv_rho: f64,
+}
+
+/// Pack the particles' state for a force pass (after the pressure update).
+pub fn pack(ps: &Particles, out: &mut Vec<PairState>) {
+    out.resize(ps.len(), PairState::default());
+    out.par_iter_mut()
+        .enumerate()
+        .with_min_len(4096)
+        .for_each(|(i, s)| {
+            let rho = ps.rho[i];
+            let inv_rho = 1.0 / rho;
+            *s = PairState {
+                x: ps.x[i],
+                y: ps.y[i],
+                vx: ps.vx[i],
+                vy: ps.vy[i],
+                rho,
+                p_over_rho2: ps.p[i] * inv_rho * inv_rho,
+                inv_rho,
+            };
+        });
+}
+
 /// Extremes gathered with the rates, for the time step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RateStats {
@@ -121,76 +158,87 @@ impl PairModel {
     }
 
     /// Everything fluid particle `a` receives from neighbour `b` (fluid or boundary), gravity excluded.
+    /// `b_index` decides what `b` is: fluid (δ-SPH applies) or one of the seed's repulsive wall particles.
     #[inline(always)]
-    pub fn fluid_pair(&self, ps: &Particles, a: usize, b: usize, pa_over_rho2: f64) -> PairTerms {
-        let dx = ps.x[a] - ps.x[b];
-        let dy = ps.y[a] - ps.y[b];
+    pub fn fluid_pair(
+        &self,
+        a: &PairState,
+        b: &PairState,
+        b_index: usize,
+        n_boundary: usize,
+    ) -> PairTerms {
+        // Branch-free on purpose (mispredictions cost more than the arithmetic): a pair beyond the support gets
+        // F = 0 from the kernel, and a coincident pair has dx = dy = 0, which zeroes every term.
+        let dx = a.x - b.x;
+        let dy = a.y - b.y;
         let r2 = dx * dx + dy * dy;
-        if r2 >= self.support_sq || r2 == 0.0 {
-            return PairTerms::default();
-        }
-        let r = r2.sqrt();
-        let f = self.kernel.f(r);
-        let dvx = ps.vx[a] - ps.vx[b];
-        let dvy = ps.vy[a] - ps.vy[b];
+        let r = r2.max(1e-300).sqrt();
+        let inv_r = 1.0 / r;
+        let f = self.kernel.f_branchless(r, inv_r);
+        let dvx = a.vx - b.vx;
+        let dvy = a.vy - b.vy;
         let vdotr = dvx * dx + dvy * dy;
-        let (rhoa, rhob) = (ps.rho[a], ps.rho[b]);
         let inv = 1.0 / (r2 + self.eta_sq);
+        let mf = self.mass * f;
 
-        let mut drho = self.mass * f * vdotr;
-        if self.diffusion != 0.0 && b >= ps.n_boundary {
-            let mut d = rhoa - rhob;
-            if self.hydrostatic_diffusion {
-                d -= self.rho0_over_c0_sq * (self.gravity[0] * dx + self.gravity[1] * dy);
-            }
-            drho += self.diffusion * d * r2 * f * inv * self.mass / rhob;
+        let mut drho = mf * vdotr;
+        let fluid_b = if b_index >= n_boundary { 1.0 } else { 0.0 };
+        let mut d = a.rho - b.rho;
+        if self.hydrostatic_diffusion {
+            d -= self.rho0_over_c0_sq * (self.gravity[0] * dx + self.gravity[1] * dy);
         }
+        drho += fluid_b * self.diffusion * d * r2 * inv * mf * b.inv_rho;
 
         let mu = self.h * vdotr * inv;
-        let mut pij = pa_over_rho2 + ps.p[b] / (rhob * rhob);
-        if vdotr < 0.0 {
-            pij -= self.alpha * self.c0 * mu * 2.0 / (rhoa + rhob);
-        }
-        let mut ax = -self.mass * pij * f * dx;
-        let mut ay = -self.mass * pij * f * dy;
-        if self.nu4 != 0.0 {
-            let lam = self.mass * self.nu4 * r2 * f * inv / (rhoa + rhob);
-            ax += lam * dvx;
-            ay += lam * dvy;
-        }
-        if b < self.n_repulsive && r < self.r0 {
-            let q2 = self.r0 * self.r0 / r2;
+        let inv_rho_sum = 1.0 / (a.rho + b.rho);
+        // Monaghan's Π acts on approaching pairs only: min(μ, 0).
+        let pij =
+            a.p_over_rho2 + b.p_over_rho2 - self.alpha * self.c0 * mu.min(0.0) * 2.0 * inv_rho_sum;
+        let lam = mf * self.nu4 * r2 * inv * inv_rho_sum;
+        let mut ax = -mf * pij * dx + lam * dvx;
+        let mut ay = -mf * pij * dy + lam * dvy;
+        if b_index < self.n_repulsive && r < self.r0 {
+            let q2 = self.r0 * self.r0 * inv_r * inv_r;
             let q4 = q2 * q2;
-            let fr = self.repulsion * (q4 * q4 * q4 - q4) / r2;
+            let fr = self.repulsion * (q4 * q4 * q4 - q4) * inv_r * inv_r;
             ax += fr * dx;
             ay += fr * dy;
         }
-        PairTerms {
-            drho,
-            ax,
-            ay,
-            visc: mu.abs(),
-        }
+        // Only pairs within the support count towards the viscous time-step limit.
+        let visc = if r2 < self.support_sq { mu.abs() } else { 0.0 };
+        PairTerms { drho, ax, ay, visc }
     }
 
     /// Density rate of an evolving boundary particle from one neighbour (fluid only).
     #[inline(always)]
-    fn boundary_pair(&self, ps: &Particles, a: usize, b: usize) -> f64 {
-        if b < ps.n_boundary {
+    fn boundary_pair(
+        &self,
+        a: &PairState,
+        b: &PairState,
+        b_index: usize,
+        n_boundary: usize,
+    ) -> f64 {
+        if b_index < n_boundary {
             return 0.0;
         }
-        let dx = ps.x[a] - ps.x[b];
-        let dy = ps.y[a] - ps.y[b];
+        let dx = a.x - b.x;
+        let dy = a.y - b.y;
         let r2 = dx * dx + dy * dy;
         if r2 >= self.support_sq || r2 == 0.0 {
             return 0.0;
         }
         let f = self.kernel.f(r2.sqrt());
-        self.mass * f * ((ps.vx[a] - ps.vx[b]) * dx + (ps.vy[a] - ps.vy[b]) * dy)
+        self.mass * f * ((a.vx - b.vx) * dx + (a.vy - b.vy) * dy)
     }
 
     /// Rates of every fluid and evolving boundary particle. Mirror slots are left at zero.
-    pub fn rates(&self, ps: &Particles, nl: &NeighbourList, out: &mut Rates) -> RateStats {
+    pub fn rates(
+        &self,
+        ps: &Particles,
+        st: &[PairState],
+        nl: &NeighbourList,
+        out: &mut Rates,
+    ) -> RateStats {
         let nb = ps.n_boundary;
         let ne = ps.n_evolving;
         let (g0, g1) = (self.gravity[0], self.gravity[1]);
@@ -203,10 +251,11 @@ impl PairModel {
             .with_min_len(256)
             .fold(init, |(acc, visc), (k, ((ax, ay), drho))| {
                 let a = nb + k;
-                let pa = ps.p[a] / (ps.rho[a] * ps.rho[a]);
+                let sa = &st[a];
                 let mut s = PairTerms::default();
                 for &b in nl.row(a) {
-                    let t = self.fluid_pair(ps, a, b as usize, pa);
+                    let b = b as usize;
+                    let t = self.fluid_pair(sa, &st[b], b, nb);
                     s.drho += t.drho;
                     s.ax += t.ax;
                     s.ay += t.ay;
@@ -228,10 +277,11 @@ impl PairModel {
             .enumerate()
             .with_min_len(256)
             .for_each(|(a, d)| {
+                let sa = &st[a];
                 *d = nl
                     .row(a)
                     .iter()
-                    .map(|&b| self.boundary_pair(ps, a, b as usize))
+                    .map(|&b| self.boundary_pair(sa, &st[b as usize], b as usize, nb))
                     .sum();
             });
         RateStats {

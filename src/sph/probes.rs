@@ -119,6 +119,9 @@ impl Flume {
         let ps = self.particles();
         let nb = ps.n_boundary;
         let m = self.params().particle_mass();
+        // The pair loop's view of the current state (made here: observations are rare next to steps).
+        let mut st = Vec::new();
+        crate::sph::physics::pack(ps, &mut st);
         let (mut fx, mut fy) = (0.0, 0.0);
         for b in (0..nb).filter(|&b| ps.boundary_wall[b] == wall) {
             for &a in self.neighbours().row(b) {
@@ -126,8 +129,7 @@ impl Flume {
                 if a < nb {
                     continue;
                 }
-                let pa = ps.p[a] / (ps.rho[a] * ps.rho[a]);
-                let t = self.model().fluid_pair(ps, a, b, pa);
+                let t = self.model().fluid_pair(&st[a], &st[b], b, nb);
                 // The wall feels the opposite of what fluid particle a feels from b.
                 fx -= m * t.ax;
                 fy -= m * t.ay;
