@@ -8,11 +8,14 @@ use rayon::prelude::*;
 
 /// Fill `out` with `n` rows in parallel: `row_fn(i, row)` writes as many of point `i`'s neighbours as fit in `row`
 /// and returns the true count. Rows that overflow the current width are redone with a wider layout.
+///
+/// The first try uses the widest row of the previous result (not the previous width), so one crowded search does
+/// not leave every later search with huge rows; shrinking the width keeps the allocation.
 pub(super) fn fill_rows<F>(n: usize, out: &mut NeighbourList, min_len: usize, row_fn: F)
 where
     F: Fn(usize, &mut [u32]) -> usize + Sync,
 {
-    let mut width = out.width().max(16);
+    let mut width = out.max_row().max(16).next_multiple_of(8);
     loop {
         if out.len() != n || out.width() != width {
             out.reset(n, width);

@@ -183,3 +183,21 @@ fn iops_and_iops_direct_mark_the_same_grids() {
         assert_eq!(na.row(i), nb.row(i), "row {i} differs (order included)");
     }
 }
+
+#[test]
+fn row_width_follows_the_last_search_instead_of_sticking_at_its_widest() {
+    let sets = layouts();
+    let (_, cx, cy, cr) = &sets[2]; // clustered: rows of about 500
+    let (_, lx, ly, lr) = &sets[0]; // lattice: rows of at most 12
+    for m in ["direct", "link-list", "iops", "iops-direct", "tree"] {
+        let mut method = by_name(m).unwrap();
+        let mut nl = NeighbourList::new();
+        method.search(Points::new(cx, cy), *cr, &mut nl);
+        assert!(nl.width() >= 499, "{m}: {}", nl.width());
+        // The first lattice search still starts from the wide rows; the next one narrows to the lattice's.
+        method.search(Points::new(lx, ly), *lr, &mut nl);
+        method.search(Points::new(lx, ly), *lr, &mut nl);
+        assert!(nl.width() <= 16, "{m}: width {} stuck", nl.width());
+        assert_eq!(nl.sorted_rows(), oracle(lx, ly, *lr));
+    }
+}
