@@ -122,12 +122,14 @@ fn dam_break_seed_column_front_matches_martin_moyce_table_2() {
 
 struct StillWater {
     p_err: f64,
-    drift_over_dx: f64,
+    /// Largest and 90th-percentile displacement over the 1 s window, in dx.
+    drift_max: f64,
+    drift_p90: f64,
 }
 
-/// A tank of still water, 0.2 m deep, dx = 0.005 m: settle 0.5 s, then measure the bed pressure against ρgh and
-/// the largest displacement of any particle over the next 1 s.
-fn still_water() -> StillWater {
+/// A tank of still water, 0.2 m deep, dx = 0.005 m, with the scene defaults plus `sets`: settle 0.5 s, then
+/// measure the bed pressure against ρgh and every particle's displacement over the next 1 s.
+fn still_water(label: &str, sets: &[&str]) -> StillWater {
     let text = r#"
         [run]
         end_time_s = 1.5
@@ -145,7 +147,8 @@ fn still_water() -> StillWater {
         x_m = 0.1
         y_m = 0.0
     "#;
-    let scene = Scene::from_text(Path::new("still_water.toml"), text, &[]).unwrap();
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let scene = Scene::from_text(Path::new("still_water.toml"), text, &sets).unwrap();
     let depth = 0.2;
     let rho_g_h = scene.params.rho0_kg_m3 * 9.81 * depth;
     let mut flume = Flume::new(scene.params.clone(), scene.geometry.clone());
@@ -162,41 +165,55 @@ fn still_water() -> StillWater {
     let before = positions(&flume);
     flume.advance_to(settle + 1.0).expect("stays still");
     let after = positions(&flume);
-    let drift = before
+    let dx = scene.params.dx_m;
+    let mut drift: Vec<f64> = before
         .iter()
         .zip(&after)
-        .map(|(a, b)| (a.1 - b.1).hypot(a.2 - b.2))
-        .fold(0.0, f64::max);
+        .map(|(a, b)| (a.1 - b.1).hypot(a.2 - b.2) / dx)
+        .collect();
+    drift.sort_by(f64::total_cmp);
+    let (drift_max, drift_p90) = (drift[drift.len() - 1], drift[drift.len() * 9 / 10]);
     let p_bed = flume.observe(&scene.probes).values[0];
     let p_err = (p_bed - rho_g_h).abs() / rho_g_h;
-    let dx = scene.params.dx_m;
-    println!("still water: bed pressure {p_bed:.1} Pa vs ρgh {rho_g_h:.1} Pa ({:.2} %), largest drift in 1 s {:.4} dx", 100.0 * p_err, drift / dx);
+    println!(
+        "still water ({label}): bed pressure {p_bed:.1} Pa vs ρgh {rho_g_h:.1} Pa ({:.2} %); drift in 1 s: largest {drift_max:.4} dx, 90th percentile {drift_p90:.4} dx",
+        100.0 * p_err
+    );
     StillWater {
         p_err,
-        drift_over_dx: drift / dx,
+        drift_max,
+        drift_p90,
     }
 }
 
-#[test]
-fn still_water_bed_pressure_is_rho_g_h_within_2_percent() {
-    let s = still_water();
-    assert!(
-        s.p_err <= 0.02,
-        "bed pressure off by {:.2} %",
-        100.0 * s.p_err
-    );
-}
+/// The configuration that keeps a tank still: Wendland C2 with h = 2 dx (the default cubic spline at h = 1.3 dx
+/// lets the square lattice rearrange: 1.3 dx in 1 s, printed by the pressure test) and the seed's walls with the
+/// wall particles' pressure extrapolated from the fluid (Adami et al. 2012); with continuity walls the particles
+/// where the free surface meets a wall creep down it at about 0.1 dx/s.
+const STILL: [&str; 3] = [
+    "sph.kernel=\"wendland_c2\"",
+    "sph.h_over_dx=2.0",
+    "sph.boundary={method=\"mirror_particles\",layers=4,wall_pressure=\"adami2012\"}",
+];
 
-/// The issue's stillness target. Missed: the square lattice rearranges (bulk velocities of a few cm/s starting
-/// near the bed corners after ~0.3 s) with every kernel, boundary method and diffusion variant tried; measured
-/// 1.3 dx in 1 s with the defaults. Kept as a runnable check (`cargo test -- --ignored`) until it passes.
 #[test]
-#[ignore = "target missed: largest drift 1.3 dx in 1 s against 0.1 dx; see the closing note of issue 2"]
-fn still_water_particles_drift_less_than_a_tenth_of_dx_in_one_second() {
-    let s = still_water();
-    assert!(
-        s.drift_over_dx <= 0.1,
-        "a particle drifted {:.4} dx",
-        s.drift_over_dx
-    );
+fn still_water_bed_pressure_is_rho_g_h_and_particles_stay_still() {
+    for (label, sets) in [
+        ("defaults", &[][..]),
+        ("Wendland C2 h = 2 dx, Adami walls", &STILL[..]),
+    ] {
+        let s = still_water(label, sets);
+        assert!(
+            s.p_err <= 0.02,
+            "{label}: bed pressure off by {:.2} %",
+            100.0 * s.p_err
+        );
+        if !sets.is_empty() {
+            assert!(
+                s.drift_max <= 0.1,
+                "{label}: a particle drifted {:.4} dx in 1 s",
+                s.drift_max
+            );
+        }
+    }
 }

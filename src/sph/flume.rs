@@ -342,10 +342,48 @@ impl Flume {
             .zip(&ps.rho[nb..])
             .with_min_len(1024)
             .for_each(|(p, &r)| *p = eos(r, rho0, b, gamma));
+        if self.params.boundary.boundary_continuity() {
+            for i in ne..nb {
+                let j = ps.mirror_parent[i] as usize;
+                ps.p[i] = ps.p[j];
+                ps.rho[i] = ps.rho[j];
+            }
+            return;
+        }
+        // Adami et al. (2012), static wall: p_w = Σ_f (p_f + ρ_f g·(r_w − r_f)) W_wf / Σ_f W_wf.
+        let kernel = *self.model.kernel();
+        let [gx, gy] = self.params.gravity_m_s2;
+        let nl = &self.nl;
+        let (x, y, rho_f, p_f) = (&ps.x, &ps.y, &ps.rho, &ps.p);
+        let mut wall_p = std::mem::take(&mut self.scratch_f);
+        wall_p.resize(ne, 0.0);
+        wall_p
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(w, pw)| {
+                let (mut num, mut den) = (0.0, 0.0);
+                for &f in nl.row(w) {
+                    let f = f as usize;
+                    if f < nb {
+                        continue;
+                    }
+                    let (dx, dy) = (x[w] - x[f], y[w] - y[f]);
+                    let wgt = kernel.w((dx * dx + dy * dy).sqrt());
+                    num += wgt * (p_f[f] + rho_f[f] * (gx * dx + gy * dy));
+                    den += wgt;
+                }
+                *pw = if den > 0.0 { (num / den).max(0.0) } else { 0.0 };
+            });
+        ps.p[..ne].copy_from_slice(&wall_p);
+        self.scratch_f = wall_p;
         for i in ne..nb {
             let j = ps.mirror_parent[i] as usize;
-            ps.p[i] = ps.p[j];
-            ps.rho[i] = ps.rho[j];
+            ps.p[i] =
+                (ps.p[j] + rho0 * (gx * (ps.x[i] - ps.x[j]) + gy * (ps.y[i] - ps.y[j]))).max(0.0);
+        }
+        for i in 0..nb {
+            ps.rho[i] = self.params.density_at(ps.p[i]);
         }
     }
 

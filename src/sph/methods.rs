@@ -75,6 +75,9 @@ pub enum BoundaryMethod {
         /// expected speed squared, c0²/100.
         #[serde(default)]
         repulsion_m2_s2: Option<f64>,
+        /// How the wall particles get their pressure (the seed does not say). Default continuity.
+        #[serde(default)]
+        wall_pressure: WallPressure,
     },
     /// Dynamic boundary particles (Crespo et al. 2007, as in DualSPHysics): every line follows the continuity
     /// equation and the equation of state; no extra force.
@@ -83,6 +86,21 @@ pub enum BoundaryMethod {
         #[serde(default = "default_layers")]
         layers: u32,
     },
+}
+
+/// How the seed's wall particles get their pressure; the seed only says that mirrors carry it.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema, Default,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum WallPressure {
+    /// From their own continuity equation and the equation of state, as fluid; density floored at ρ0.
+    /// Mirrors copy the wall particle's pressure.
+    #[default]
+    Continuity,
+    /// Extrapolated from the neighbouring fluid with the hydrostatic term (Adami, Hu & Adams 2012, eq. 27),
+    /// floored at 0; mirrors carry it on hydrostatically, `p_w + ρ0 g·(r_m − r_w)`.
+    Adami2012,
 }
 
 fn default_layers() -> u32 {
@@ -94,6 +112,7 @@ impl Default for BoundaryMethod {
         BoundaryMethod::MirrorParticles {
             layers: 3,
             repulsion_m2_s2: None,
+            wall_pressure: WallPressure::Continuity,
         }
     }
 }
@@ -104,6 +123,16 @@ impl BoundaryMethod {
             BoundaryMethod::MirrorParticles { layers, .. }
             | BoundaryMethod::DynamicBoundary { layers } => layers,
         }
+    }
+    /// Whether boundary particles integrate their own density (else it follows from the fluid each stage).
+    pub fn boundary_continuity(&self) -> bool {
+        !matches!(
+            self,
+            BoundaryMethod::MirrorParticles {
+                wall_pressure: WallPressure::Adami2012,
+                ..
+            }
+        )
     }
 }
 

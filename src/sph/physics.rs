@@ -109,6 +109,8 @@ pub struct PairModel {
     n_repulsive: usize,
     repulsion: f64,
     r0: f64,
+    /// Whether evolving boundary particles need a density rate (not when their pressure is extrapolated).
+    boundary_continuity: bool,
 }
 
 /// One pair's contribution to particle a.
@@ -150,6 +152,7 @@ impl PairModel {
             n_repulsive,
             repulsion: params.repulsion_m2_s2,
             r0: params.dx_m,
+            boundary_continuity: params.boundary.boundary_continuity(),
         }
     }
 
@@ -272,6 +275,7 @@ impl PairModel {
             .reduce(init, |x, y| {
                 (max_by_value(x.0, y.0), max_by_value(x.1, y.1))
             });
+        let ne = if self.boundary_continuity { ne } else { 0 };
         out.drho[..ne]
             .par_iter_mut()
             .enumerate()
