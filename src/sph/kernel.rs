@@ -81,20 +81,27 @@ impl Kernel {
     /// the support. The cubic spline is written as `σ((2−q)₊³/4 − (1−q)₊³)`, which is the piecewise form.
     #[inline(always)]
     pub fn f_branchless(&self, r: f64, inv_r: f64) -> f64 {
-        let q = r * self.inv_h;
-        let s = self.sigma * self.inv_h * self.inv_h;
         match self.kind {
-            KernelKind::CubicSpline => {
-                let t1 = (1.0 - q).max(0.0);
-                let t2 = (2.0 - q).max(0.0);
-                // (dW/dq)/q with dW/dq = σ(3 t1² − 0.75 t2²); 1/q = h/r.
-                s * (3.0 * t1 * t1 - 0.75 * t2 * t2) * (self.h * inv_r)
-            }
-            KernelKind::WendlandC2 => {
-                let t = (1.0 - 0.5 * q).max(0.0);
-                -5.0 * s * t * t * t
-            }
+            // (dW/dq)/q with dW/dq = σ(3 t1² − 0.75 t2²); 1/q = h/r.
+            KernelKind::CubicSpline => self.f_cubic(r, inv_r),
+            KernelKind::WendlandC2 => self.f_wendland(r),
         }
+    }
+
+    /// [`Kernel::f_branchless`] for the cubic spline whatever `kind` says (the pair loop picks once).
+    #[inline(always)]
+    pub fn f_cubic(&self, r: f64, inv_r: f64) -> f64 {
+        let q = r * self.inv_h;
+        let t1 = (1.0 - q).max(0.0);
+        let t2 = (2.0 - q).max(0.0);
+        self.sigma * self.inv_h * self.inv_h * (3.0 * t1 * t1 - 0.75 * t2 * t2) * (self.h * inv_r)
+    }
+
+    /// [`Kernel::f_branchless`] for Wendland C2 whatever `kind` says.
+    #[inline(always)]
+    pub fn f_wendland(&self, r: f64) -> f64 {
+        let t = (1.0 - 0.5 * r * self.inv_h).max(0.0);
+        -5.0 * self.sigma * self.inv_h * self.inv_h * t * t * t
     }
 
     /// F(r) = (dW/dr)/r (1/m⁴); zero outside the support. Valid at r = 0 (finite limit).

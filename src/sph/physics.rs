@@ -2,7 +2,7 @@
 //! repulsion). Gather form: each particle sums over its own neighbour row, in row order, so results do not
 //! depend on the thread count.
 
-use super::kernel::Kernel;
+use super::kernel::{Kernel, KernelKind};
 use super::methods::{BoundaryMethod, DensityDiffusion};
 use super::nnps::NeighbourList;
 use super::params::Params;
@@ -160,9 +160,8 @@ impl PairModel {
         &self.kernel
     }
 
-    /// Everything fluid particle `a` receives from neighbour `b` (fluid or boundary), gravity excluded.
-    /// `b_index` decides what `b` is: fluid (δ-SPH applies) or one of the seed's repulsive wall particles.
-    #[inline(always)]
+    /// Everything fluid particle `a` receives from neighbour `b` (fluid or boundary), gravity excluded: the
+    /// pair loop's arithmetic for a row of one.
     pub fn fluid_pair(
         &self,
         a: &PairState,
@@ -170,46 +169,38 @@ impl PairModel {
         b_index: usize,
         n_boundary: usize,
     ) -> PairTerms {
-        // Branch-free on purpose (mispredictions cost more than the arithmetic): a pair beyond the support gets
-        // F = 0 from the kernel, and a coincident pair has dx = dy = 0, which zeroes every term.
-        let dx = a.x - b.x;
-        let dy = a.y - b.y;
-        let r2 = dx * dx + dy * dy;
-        let r = r2.max(1e-300).sqrt();
-        let inv_r = 1.0 / r;
-        let f = self.kernel.f_branchless(r, inv_r);
-        let dvx = a.vx - b.vx;
-        let dvy = a.vy - b.vy;
-        let vdotr = dvx * dx + dvy * dy;
-        let inv = 1.0 / (r2 + self.eta_sq);
-        let mf = self.mass * f;
+        self.fluid_row_with(a, &[b_index as u32], |_| b, n_boundary)
+    }
 
-        let mut drho = mf * vdotr;
-        let fluid_b = if b_index >= n_boundary { 1.0 } else { 0.0 };
-        let mut d = a.rho - b.rho;
-        if self.hydrostatic_diffusion {
-            d -= self.rho0_over_c0_sq * (self.gravity[0] * dx + self.gravity[1] * dy);
-        }
-        drho += fluid_b * self.diffusion * d * r2 * inv * mf * b.inv_rho;
+    /// Sum of [`PairTerms`] over one neighbour row, gravity excluded.
+    #[inline(always)]
+    pub fn fluid_row(
+        &self,
+        a: &PairState,
+        row: &[u32],
+        st: &[PairState],
+        n_boundary: usize,
+    ) -> PairTerms {
+        self.fluid_row_with(a, row, |b| &st[b], n_boundary)
+    }
 
-        let mu = self.h * vdotr * inv;
-        let inv_rho_sum = 1.0 / (a.rho + b.rho);
-        // Monaghan's Π acts on approaching pairs only: min(μ, 0).
-        let pij =
-            a.p_over_rho2 + b.p_over_rho2 - self.alpha * self.c0 * mu.min(0.0) * 2.0 * inv_rho_sum;
-        let lam = mf * self.nu4 * r2 * inv * inv_rho_sum;
-        let mut ax = -mf * pij * dx + lam * dvx;
-        let mut ay = -mf * pij * dy + lam * dvy;
-        if b_index < self.n_repulsive && r < self.r0 {
-            let q2 = self.r0 * self.r0 * inv_r * inv_r;
-            let q4 = q2 * q2;
-            let fr = self.repulsion * (q4 * q4 * q4 - q4) * inv_r * inv_r;
-            ax += fr * dx;
-            ay += fr * dy;
+    #[inline(always)]
+    fn fluid_row_with<'s>(
+        &self,
+        a: &PairState,
+        row: &[u32],
+        state: impl Fn(usize) -> &'s PairState,
+        n_boundary: usize,
+    ) -> PairTerms {
+        let k = self.kernel;
+        match self.kernel.kind() {
+            KernelKind::CubicSpline => {
+                row_sum(self, a, row, &state, n_boundary, &|r, ir| k.f_cubic(r, ir))
+            }
+            KernelKind::WendlandC2 => {
+                row_sum(self, a, row, &state, n_boundary, &|r, _| k.f_wendland(r))
+            }
         }
-        // Only pairs within the support count towards the viscous time-step limit.
-        let visc = if r2 < self.support_sq { mu.abs() } else { 0.0 };
-        PairTerms { drho, ax, ay, visc }
     }
 
     /// Density rate of an evolving boundary particle from one neighbour (fluid only).
@@ -255,15 +246,7 @@ impl PairModel {
             .fold(init, |(acc, visc), (k, ((ax, ay), drho))| {
                 let a = nb + k;
                 let sa = &st[a];
-                let mut s = PairTerms::default();
-                for &b in nl.row(a) {
-                    let b = b as usize;
-                    let t = self.fluid_pair(sa, &st[b], b, nb);
-                    s.drho += t.drho;
-                    s.ax += t.ax;
-                    s.ay += t.ay;
-                    s.visc = s.visc.max(t.visc);
-                }
+                let s = self.fluid_row(sa, nl.row(a), st, nb);
                 *ax = s.ax + g0;
                 *ay = s.ay + g1;
                 *drho = s.drho;
@@ -293,4 +276,98 @@ impl PairModel {
             max_visc: visc,
         }
     }
+}
+
+/// Neighbours evaluated together in the pair loop.
+pub const LANES: usize = 8;
+
+/// Sum over one neighbour row, `LANES` neighbours at a time with no branches, so that the lanes vectorise; the
+/// AVX-512 and AVX2 builds are chosen at run time (portable binaries). Every build does the same IEEE operations
+/// in the same order (no fused multiply–add: Rust never contracts), and lane sums are combined in a fixed
+/// order, so the result depends only on the row: not on the thread count nor on the CPU's vector width.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+avx"))]
+fn row_sum<'s, S: Fn(usize) -> &'s PairState, K: Fn(f64, f64) -> f64>(
+    m: &PairModel,
+    a: &PairState,
+    row: &[u32],
+    state: &S,
+    n_boundary: usize,
+    kernel_f: &K,
+) -> PairTerms {
+    let mut acc = [[0.0f64; LANES]; 4];
+    for chunk in row.chunks(LANES) {
+        // Gather the chunk into one array per field (explicit gathers measured slower). Padding lanes hold
+        // particle a itself with no kind: dx = dy = 0 makes every one of their terms exactly zero.
+        let mut b = [[0.0f64; LANES]; 9];
+        for l in 0..LANES {
+            let (s, fluid, rep) = match chunk.get(l) {
+                Some(&j) => {
+                    let j = j as usize;
+                    (
+                        state(j),
+                        (j >= n_boundary) as u8 as f64,
+                        (j < m.n_repulsive) as u8 as f64,
+                    )
+                }
+                None => (a, 0.0, 0.0),
+            };
+            b[0][l] = s.x;
+            b[1][l] = s.y;
+            b[2][l] = s.vx;
+            b[3][l] = s.vy;
+            b[4][l] = s.rho;
+            b[5][l] = s.p_over_rho2;
+            b[6][l] = s.inv_rho;
+            b[7][l] = fluid;
+            b[8][l] = rep;
+        }
+        let r0_sq = m.r0 * m.r0;
+        let hydro = if m.hydrostatic_diffusion {
+            m.rho0_over_c0_sq
+        } else {
+            0.0
+        };
+        for l in 0..LANES {
+            let dx = a.x - b[0][l];
+            let dy = a.y - b[1][l];
+            let r2 = dx * dx + dy * dy;
+            let r = r2.max(1e-300).sqrt();
+            let inv_r = 1.0 / r;
+            let f = kernel_f(r, inv_r);
+            let dvx = a.vx - b[2][l];
+            let dvy = a.vy - b[3][l];
+            let vdotr = dvx * dx + dvy * dy;
+            let inv = 1.0 / (r2 + m.eta_sq);
+            let inv_rho_sum = 1.0 / (a.rho + b[4][l]);
+            let mf = m.mass * f;
+            // Continuity, with δ-SPH between fluid particles (Fourtakas: less the hydrostatic difference).
+            let d = a.rho - b[4][l] - hydro * (m.gravity[0] * dx + m.gravity[1] * dy);
+            let drho = mf * vdotr + b[7][l] * m.diffusion * d * r2 * inv * mf * b[6][l];
+            // Pressure and Monaghan's Π (approaching pairs only: min(μ, 0)), Lo & Shao laminar viscosity.
+            let mu = m.h * vdotr * inv;
+            let pij = a.p_over_rho2 + b[5][l] - m.alpha * m.c0 * mu.min(0.0) * 2.0 * inv_rho_sum;
+            let lam = mf * m.nu4 * r2 * inv * inv_rho_sum;
+            // Monaghan (1994) repulsion from the seed's wall particles inside r0. 1/r is capped at 100/r0 so
+            // that padding lanes (r = 0) stay finite; a real pair never comes that close.
+            let inv_r_rep = inv_r.min(100.0 / m.r0);
+            let inv_r2_rep = inv_r_rep * inv_r_rep;
+            let q2 = r0_sq * inv_r2_rep;
+            let q4 = q2 * q2;
+            let near = if r2 < r0_sq { b[8][l] } else { 0.0 };
+            let fr = near * m.repulsion * (q4 * q4 * q4 - q4) * inv_r2_rep;
+            acc[0][l] += drho;
+            acc[1][l] += (fr - mf * pij) * dx + lam * dvx;
+            acc[2][l] += (fr - mf * pij) * dy + lam * dvy;
+            // Only pairs within the support count towards the viscous time-step limit.
+            acc[3][l] = acc[3][l].max(if r2 < m.support_sq { mu.abs() } else { 0.0 });
+        }
+    }
+    let mut t = PairTerms::default();
+    for l in 0..LANES {
+        t.drho += acc[0][l];
+        t.ax += acc[1][l];
+        t.ay += acc[2][l];
+        t.visc = t.visc.max(acc[3][l]);
+    }
+    t
 }
