@@ -124,31 +124,10 @@ impl CellList {
     /// Fill `out` with every point's neighbours within `radius` (which must not exceed the radius given to
     /// [`CellList::build`]). Rows list neighbours in cell order.
     pub fn fill(&self, points: Points<'_>, radius: f64, out: &mut NeighbourList) {
-        let n = points.len();
         let r2 = radius * radius;
-        let mut width = out.width().max(16);
-        loop {
-            if out.len() != n || out.width() != width {
-                out.reset(n, width);
-            }
-            let (w, counts, indices) = out.parts_mut();
-            let overflow = counts
-                .par_iter_mut()
-                .zip(indices.par_chunks_mut(w.max(1)))
-                .enumerate()
-                .with_min_len(256)
-                .map(|(i, (count, row))| {
-                    let c = self.fill_row(points, r2, i, row);
-                    *count = c.min(w) as u32;
-                    c
-                })
-                .max()
-                .unwrap_or(0);
-            if overflow <= width {
-                return;
-            }
-            width = overflow.next_multiple_of(8);
-        }
+        super::fill_rows(points.len(), out, 256, |i, row| {
+            self.fill_row(points, r2, i, row)
+        });
     }
 
     /// Neighbours of point `i` written into `row` (as many as fit); returns the true count.

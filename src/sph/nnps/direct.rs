@@ -1,53 +1,8 @@
 //! Direct search (DSM): every point against every other, O(N²), rows filled in parallel.
 //!
-//! The paper's baseline (Zheng et al. 2012, section 2.3, Figure 2). Also home of [`fill_rows`], the padded-row
-//! filler the other searches in this module family share.
+//! The paper's baseline (Zheng et al. 2012, section 2.3, Figure 2).
 
-use super::{NeighbourList, NeighbourSearch, Points};
-use rayon::prelude::*;
-
-/// Fill `out` with `n` rows in parallel: `row_fn(i, row)` writes as many of point `i`'s neighbours as fit in `row`
-/// and returns the true count. Rows that overflow the current width are redone with a wider layout.
-///
-/// The first try uses the widest row of the previous result (not the previous width), so one crowded search does
-/// not leave every later search with huge rows; shrinking the width keeps the allocation.
-pub(super) fn fill_rows<F>(n: usize, out: &mut NeighbourList, min_len: usize, row_fn: F)
-where
-    F: Fn(usize, &mut [u32]) -> usize + Sync,
-{
-    let mut width = out.max_row().max(16).next_multiple_of(8);
-    loop {
-        if out.len() != n || out.width() != width {
-            out.reset(n, width);
-        }
-        let (w, counts, indices) = out.parts_mut();
-        let most = counts
-            .par_iter_mut()
-            .zip(indices.par_chunks_mut(w.max(1)))
-            .enumerate()
-            .with_min_len(min_len.max(1))
-            .map(|(i, (count, row))| {
-                let c = row_fn(i, row);
-                *count = c.min(w) as u32;
-                c
-            })
-            .max()
-            .unwrap_or(0);
-        if most <= width {
-            return;
-        }
-        width = most.next_multiple_of(8);
-    }
-}
-
-/// Push `j` into `row` at `*count` if it fits; always counts it.
-#[inline(always)]
-pub(super) fn push(row: &mut [u32], count: &mut usize, j: usize) {
-    if *count < row.len() {
-        row[*count] = j as u32;
-    }
-    *count += 1;
-}
+use super::{fill_rows, push, NeighbourList, NeighbourSearch, Points};
 
 /// Direct search method: no structure at all. Rows list neighbours in ascending index.
 #[derive(Debug, Default, Clone)]

@@ -15,7 +15,8 @@
 //! tests use), so they return identical rows. Grid edges are padded by a relative 1e-6 of the radius plus 1e-12
 //! of the largest coordinate, which keeps every pair that [`Points::within`] accepts inside the outer grid.
 
-use super::direct::{fill_rows, finite_bounds, is_finite_point, push};
+use super::direct::{finite_bounds, is_finite_point};
+use super::{fill_rows, push};
 use super::{NeighbourList, NeighbourSearch, Points};
 use rayon::prelude::*;
 

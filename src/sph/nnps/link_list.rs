@@ -2,7 +2,8 @@
 //! array and a next-pointer array threading the points of each cell; a point scans its own and the 8 adjacent
 //! cells. Unlike the production [`super::CellList`] the points are not reordered, so the walk jumps through memory.
 
-use super::direct::{fill_rows, finite_bounds, is_finite_point, push};
+use super::direct::{finite_bounds, is_finite_point};
+use super::{fill_rows, push};
 use super::{NeighbourList, NeighbourSearch, Points};
 
 const NIL: u32 = u32::MAX;

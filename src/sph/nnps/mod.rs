@@ -5,6 +5,8 @@
 //! `dx = x[i] - x[j]` and `dy = y[i] - y[j]` are computed in that order (so a pair exactly at the cut-off is a
 //! neighbour for every method alike). The order of indices inside a row is each method's own; it is deterministic.
 
+use rayon::prelude::*;
+
 mod cell_list;
 mod direct;
 mod iops;
@@ -142,6 +144,49 @@ impl NeighbourList {
             })
             .collect()
     }
+}
+
+/// Fill `out` with `n` rows in parallel: `row_fn(i, row)` writes as many of point `i`'s neighbours as fit in `row`
+/// and returns the true count. Rows that overflow the current width are redone with a wider layout.
+///
+/// The first try uses the widest row of the previous result (not the previous width), so one crowded search does
+/// not leave every later search with huge rows; shrinking the width keeps the allocation.
+pub(crate) fn fill_rows<F>(n: usize, out: &mut NeighbourList, min_len: usize, row_fn: F)
+where
+    F: Fn(usize, &mut [u32]) -> usize + Sync,
+{
+    let mut width = out.max_row().max(16).next_multiple_of(8);
+    loop {
+        if out.len() != n || out.width() != width {
+            out.reset(n, width);
+        }
+        let (w, counts, indices) = out.parts_mut();
+        let most = counts
+            .par_iter_mut()
+            .zip(indices.par_chunks_mut(w.max(1)))
+            .enumerate()
+            .with_min_len(min_len.max(1))
+            .map(|(i, (count, row))| {
+                let c = row_fn(i, row);
+                *count = c.min(w) as u32;
+                c
+            })
+            .max()
+            .unwrap_or(0);
+        if most <= width {
+            return;
+        }
+        width = most.next_multiple_of(8);
+    }
+}
+
+/// Push `j` into `row` at `*count` if it fits; always counts it.
+#[inline(always)]
+pub(crate) fn push(row: &mut [u32], count: &mut usize, j: usize) {
+    if *count < row.len() {
+        row[*count] = j as u32;
+    }
+    *count += 1;
 }
 
 /// One neighbour search method. Implementations keep their scratch buffers between calls.

@@ -7,7 +7,8 @@
 //! box edge in place of the other point, and rounding is monotone, so a box is skipped only if every point in it
 //! would fail the test.
 
-use super::direct::{fill_rows, is_finite_point, push};
+use super::direct::is_finite_point;
+use super::{fill_rows, push};
 use super::{NeighbourList, NeighbourSearch, Points};
 
 /// Most points in a leaf.
