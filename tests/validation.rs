@@ -122,9 +122,8 @@ fn dam_break_seed_column_front_matches_martin_moyce_table_2() {
 
 struct StillWater {
     p_err: f64,
-    /// Largest and 90th-percentile displacement over the 1 s window, in dx.
+    /// Largest displacement over the 1 s window, in dx.
     drift_max: f64,
-    drift_p90: f64,
 }
 
 /// A tank of still water, 0.2 m deep, dx = 0.005 m, with the scene defaults plus `sets`: settle 0.5 s, then
@@ -179,11 +178,7 @@ fn still_water(label: &str, sets: &[&str]) -> StillWater {
         "still water ({label}): bed pressure {p_bed:.1} Pa vs ρgh {rho_g_h:.1} Pa ({:.2} %); drift in 1 s: largest {drift_max:.4} dx, 90th percentile {drift_p90:.4} dx",
         100.0 * p_err
     );
-    StillWater {
-        p_err,
-        drift_max,
-        drift_p90,
-    }
+    StillWater { p_err, drift_max }
 }
 
 /// The configuration that keeps a tank still: Wendland C2 with h = 2 dx (the default cubic spline at h = 1.3 dx

@@ -363,7 +363,7 @@ impl SceneFile {
             }
         }
         let layers = s.boundary.layers();
-        if layers < 2 || layers > 8 {
+        if !(2..=8).contains(&layers) {
             return Err(bad(
                 "sph.boundary.layers",
                 format!("{layers} is outside [2, 8]"),

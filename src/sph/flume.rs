@@ -236,7 +236,7 @@ impl Flume {
                 if p.kinematic_viscosity_m2_s > 0.0 {
                     dt = dt.min(0.125 * h * h / p.kinematic_viscosity_m2_s);
                 }
-                if !(dt >= p.dt_min_s) {
+                if dt.is_nan() || dt < p.dt_min_s {
                     let worst = if dt_f < dt_cv {
                         stats.max_accel_sq.1
                     } else {
@@ -290,7 +290,8 @@ impl Flume {
         // Two particles approach by at most twice the largest displacement; keep room for the coming step.
         let ahead = 2.0 * self.max_speed * self.stats.last_dt_s;
         let skin = self.list_radius - 2.0 * self.params.h_m;
-        !(2.0 * (d2.sqrt() + ahead) < skin)
+        let reach = 2.0 * (d2.sqrt() + ahead);
+        reach.is_nan() || reach >= skin
     }
 
     fn rebuild_neighbours(&mut self) {

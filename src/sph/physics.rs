@@ -285,6 +285,8 @@ pub const LANES: usize = 8;
 /// AVX-512 and AVX2 builds are chosen at run time (portable binaries). Every build does the same IEEE operations
 /// in the same order (no fused multiply–add: Rust never contracts), and lane sums are combined in a fixed
 /// order, so the result depends only on the row: not on the thread count nor on the CPU's vector width.
+// Index loops over lanes on purpose: that is the shape the vectoriser needs.
+#[allow(clippy::needless_range_loop)]
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+avx"))]
 fn row_sum<'s, S: Fn(usize) -> &'s PairState, K: Fn(f64, f64) -> f64>(
     m: &PairModel,
