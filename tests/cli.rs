@@ -23,6 +23,13 @@ fn run(args: &[&str]) -> Output {
     bin().args(args).output().expect("the binary runs")
 }
 
+/// `sphflume run SCENE --out OUT` plus `extra` arguments.
+fn run_scene(scene: &str, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec!["run", scene, "--out", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    run(&args)
+}
+
 fn seed_scene() -> String {
     root()
         .join("examples/scenes/dam_break_zheng2012.toml")
@@ -33,16 +40,16 @@ fn seed_scene() -> String {
 #[test]
 fn run_writes_series_and_summary() {
     let out = tmp("run");
-    let o = run(&[
-        "run",
+    let o = run_scene(
         &seed_scene(),
-        "--out",
-        out.to_str().unwrap(),
-        "--set",
-        "run.end_time_s=0.02",
-        "--set",
-        "run.output_interval_s=0.005",
-    ]);
+        &out,
+        &[
+            "--set",
+            "run.end_time_s=0.02",
+            "--set",
+            "run.output_interval_s=0.005",
+        ],
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(
@@ -91,16 +98,11 @@ fn same_scene_gives_bit_identical_series_on_one_and_two_threads_and_run_to_run()
     let mut series = vec![];
     for (k, threads) in ["1", "2", "2"].iter().enumerate() {
         let out = tmp(&format!("det{k}"));
-        let o = run(&[
-            "run",
+        let o = run_scene(
             &seed_scene(),
-            "--out",
-            out.to_str().unwrap(),
-            "--threads",
-            threads,
-            "--set",
-            "run.end_time_s=0.05",
-        ]);
+            &out,
+            &["--threads", threads, "--set", "run.end_time_s=0.05"],
+        );
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         series.push(std::fs::read(out.join("series.csv")).unwrap());
     }
@@ -128,12 +130,7 @@ fn bad_scene_exits_nonzero_naming_file_and_field_and_writes_nothing_finished() {
         .unwrap()
         .replace("dx_m = 0.005", "dx_m = -0.005");
     std::fs::write(&scene, text).unwrap();
-    let o = run(&[
-        "run",
-        scene.to_str().unwrap(),
-        "--out",
-        out.join("o").to_str().unwrap(),
-    ]);
+    let o = run_scene(scene.to_str().unwrap(), &out.join("o"), &[]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(
@@ -143,12 +140,7 @@ fn bad_scene_exits_nonzero_naming_file_and_field_and_writes_nothing_finished() {
     assert_nothing_finished(&out.join("o"));
 
     std::fs::write(&scene, "[run]\nend_time_s = 1\n[tank]\nlength_m = 1\n").unwrap();
-    let o = run(&[
-        "run",
-        scene.to_str().unwrap(),
-        "--out",
-        out.join("o").to_str().unwrap(),
-    ]);
+    let o = run_scene(scene.to_str().unwrap(), &out.join("o"), &[]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(
@@ -166,14 +158,11 @@ fn a_blow_up_exits_nonzero_with_failure_json_and_partial_series() {
     let out = tmp("blowup");
     // The old finished outputs of an earlier run must not survive a failed one.
     std::fs::write(out.join("summary.json"), "{}").unwrap();
-    let o = run(&[
-        "run",
+    let o = run_scene(
         &seed_scene(),
-        "--out",
-        out.to_str().unwrap(),
-        "--set",
-        "sph.time_step={method=\"fixed\",dt_s=0.01}",
-    ]);
+        &out,
+        &["--set", "sph.time_step={method=\"fixed\",dt_s=0.01}"],
+    );
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(3), "{err}");
     assert!(err.contains("simulation failed at t ="), "{err}");
@@ -190,18 +179,18 @@ fn a_blow_up_exits_nonzero_with_failure_json_and_partial_series() {
 #[test]
 fn set_overrides_change_the_run() {
     let out = tmp("set");
-    let o = run(&[
-        "run",
+    let o = run_scene(
         &seed_scene(),
-        "--out",
-        out.to_str().unwrap(),
-        "--set",
-        "run.end_time_s=0.005",
-        "--set",
-        "sph.dx_m=0.01",
-        "--set",
-        "sph.boundary.method=\"dynamic_boundary\"",
-    ]);
+        &out,
+        &[
+            "--set",
+            "run.end_time_s=0.005",
+            "--set",
+            "sph.dx_m=0.01",
+            "--set",
+            "sph.boundary.method=\"dynamic_boundary\"",
+        ],
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();

@@ -4,17 +4,13 @@
 //! In 2D with row-major cells the three cells of one grid row are contiguous in the sorted order, so a point scans
 //! three contiguous ranges instead of nine cells. Buffers are kept between calls: no allocation once grown.
 
-use super::{NeighbourList, NeighbourSearch, Points};
+use super::{Grid, NeighbourList, NeighbourSearch, Points};
 use rayon::prelude::*;
 
 /// Cell grid over a set of points; see the module docs.
 #[derive(Debug, Default, Clone)]
 pub struct CellList {
-    xmin: f64,
-    ymin: f64,
-    inv_cell: f64,
-    nx: usize,
-    ny: usize,
+    grid: Grid,
     /// Cell of each point (row-major index).
     cell_of: Vec<u32>,
     /// `cell_start[c]..cell_start[c + 1]` indexes `order` for the points in cell `c`.
@@ -36,45 +32,18 @@ impl CellList {
     /// Bin the points into cells of at least `radius`. Non-finite coordinates land in cell 0 and match nothing.
     pub fn build(&mut self, points: Points<'_>, radius: f64) {
         let n = points.len();
-        let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-        for i in 0..n {
-            let (x, y) = (points.x[i], points.y[i]);
-            if x.is_finite() && y.is_finite() {
-                xmin = xmin.min(x);
-                xmax = xmax.max(x);
-                ymin = ymin.min(y);
-                ymax = ymax.max(y);
-            }
-        }
-        if xmin > xmax {
-            (xmin, xmax, ymin, ymax) = (0.0, 0.0, 0.0, 0.0);
-        }
-        // A hair above the radius, so that rounding in the cell index can never put a pair at exactly the
-        // cut-off two cells apart. Cells grow (still correct, only slower) if the points are spread so thinly
-        // that the grid would outnumber them.
-        let mut cell = radius.max(f64::MIN_POSITIVE) * (1.0 + 1e-9);
-        let max_cells = (4 * n + 1024) as f64;
-        let (w, h) = (xmax - xmin, ymax - ymin);
-        if (w / cell + 1.0) * (h / cell + 1.0) > max_cells {
-            cell = cell.max(((w + cell) * (h + cell) / max_cells).sqrt() * 1.01);
-        }
-        self.xmin = xmin;
-        self.ymin = ymin;
-        self.inv_cell = 1.0 / cell;
-        self.nx = ((w * self.inv_cell) as usize + 1).max(1);
-        self.ny = ((h * self.inv_cell) as usize + 1).max(1);
-        let ncell = self.nx * self.ny;
+        self.grid = Grid::new(points, radius);
+        let ncell = self.grid.cells();
 
         self.cell_of.resize(n, 0);
-        let (xmin, ymin, inv, nx, ny) = (self.xmin, self.ymin, self.inv_cell, self.nx, self.ny);
+        let grid = self.grid;
         self.cell_of
             .par_iter_mut()
             .enumerate()
             .with_min_len(4096)
             .for_each(|(i, c)| {
-                let cx = (((points.x[i] - xmin) * inv) as usize).min(nx - 1);
-                let cy = (((points.y[i] - ymin) * inv) as usize).min(ny - 1);
-                *c = (cy * nx + cx) as u32;
+                let (cx, cy) = grid.cell_xy(points.x[i], points.y[i]);
+                *c = (cy * grid.nx + cx) as u32;
             });
 
         // Counting sort, stable.
@@ -103,18 +72,23 @@ impl CellList {
     /// Call `f(j)` for every point in the 3 × 3 cells around `(x, y)`: a superset of the points within the build
     /// radius of it. Points beyond the grid are clamped to its edge cells, which is still a superset.
     #[inline]
-    pub fn for_each_candidate(&self, x: f64, y: f64, mut f: impl FnMut(usize)) {
+    pub fn for_each_candidate(&self, x: f64, y: f64, f: impl FnMut(usize)) {
         if self.order.is_empty() {
             return;
         }
-        let fx = ((x - self.xmin) * self.inv_cell).max(0.0);
-        let fy = ((y - self.ymin) * self.inv_cell).max(0.0);
-        let cx = (fx as usize).min(self.nx - 1);
-        let cy = (fy as usize).min(self.ny - 1);
-        let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(self.nx - 1));
-        for gy in cy.saturating_sub(1)..=(cy + 1).min(self.ny - 1) {
-            let start = self.cell_start[gy * self.nx + x0] as usize;
-            let end = self.cell_start[gy * self.nx + x1 + 1] as usize;
+        let (cx, cy) = self.grid.cell_xy(x, y);
+        self.scan(cx, cy, f);
+    }
+
+    /// The 3 × 3 cells around cell `(cx, cy)`: in row-major order the three cells of a grid row are contiguous in
+    /// `order`, so this is three contiguous ranges.
+    #[inline(always)]
+    fn scan(&self, cx: usize, cy: usize, mut f: impl FnMut(usize)) {
+        let nx = self.grid.nx;
+        let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(nx - 1));
+        for gy in cy.saturating_sub(1)..=(cy + 1).min(self.grid.ny - 1) {
+            let start = self.cell_start[gy * nx + x0] as usize;
+            let end = self.cell_start[gy * nx + x1 + 1] as usize;
             for &j in &self.order[start..end] {
                 f(j as usize);
             }
@@ -134,25 +108,18 @@ impl CellList {
     #[inline]
     fn fill_row(&self, points: Points<'_>, r2: f64, i: usize, row: &mut [u32]) -> usize {
         let c = self.cell_of[i] as usize;
-        let (cx, cy) = (c % self.nx, c / self.nx);
-        let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(self.nx - 1));
         let (xi, yi) = (points.x[i], points.y[i]);
         let mut count = 0;
-        for gy in cy.saturating_sub(1)..=(cy + 1).min(self.ny - 1) {
-            let start = self.cell_start[gy * self.nx + x0] as usize;
-            let end = self.cell_start[gy * self.nx + x1 + 1] as usize;
-            for &j in &self.order[start..end] {
-                let j = j as usize;
-                let dx = xi - points.x[j];
-                let dy = yi - points.y[j];
-                if j != i && dx * dx + dy * dy <= r2 {
-                    if count < row.len() {
-                        row[count] = j as u32;
-                    }
-                    count += 1;
+        self.scan(c % self.grid.nx, c / self.grid.nx, |j| {
+            let dx = xi - points.x[j];
+            let dy = yi - points.y[j];
+            if j != i && dx * dx + dy * dy <= r2 {
+                if count < row.len() {
+                    row[count] = j as u32;
                 }
+                count += 1;
             }
-        }
+        });
         count
     }
 }

@@ -189,6 +189,49 @@ pub(crate) fn push(row: &mut [u32], count: &mut usize, j: usize) {
     *count += 1;
 }
 
+/// A grid of square cells over the finite points' bounding box, cells a hair above the search radius so that
+/// rounding in the cell index can never put a pair at exactly the cut-off two cells apart. Cells grow (still
+/// correct, only slower) when the points are spread so thinly that the grid would outnumber them.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Grid {
+    pub xmin: f64,
+    pub ymin: f64,
+    pub inv_cell: f64,
+    pub nx: usize,
+    pub ny: usize,
+}
+
+impl Grid {
+    pub fn new(points: Points<'_>, radius: f64) -> Grid {
+        let (xmin, xmax, ymin, ymax) =
+            direct::finite_bounds(points).unwrap_or((0.0, 0.0, 0.0, 0.0));
+        let mut cell = radius.max(f64::MIN_POSITIVE) * (1.0 + 1e-9);
+        let max_cells = (4 * points.len() + 1024) as f64;
+        let (w, h) = (xmax - xmin, ymax - ymin);
+        if (w / cell + 1.0) * (h / cell + 1.0) > max_cells {
+            cell = cell.max(((w + cell) * (h + cell) / max_cells).sqrt() * 1.01);
+        }
+        let inv_cell = 1.0 / cell;
+        Grid {
+            xmin,
+            ymin,
+            inv_cell,
+            nx: ((w * inv_cell) as usize + 1).max(1),
+            ny: ((h * inv_cell) as usize + 1).max(1),
+        }
+    }
+    pub fn cells(&self) -> usize {
+        self.nx * self.ny
+    }
+    /// The cell of a point, clamped to the grid (non-finite coordinates land in cell 0).
+    #[inline(always)]
+    pub fn cell_xy(&self, x: f64, y: f64) -> (usize, usize) {
+        let cx = (((x - self.xmin) * self.inv_cell).max(0.0) as usize).min(self.nx - 1);
+        let cy = (((y - self.ymin) * self.inv_cell).max(0.0) as usize).min(self.ny - 1);
+        (cx, cy)
+    }
+}
+
 /// One neighbour search method. Implementations keep their scratch buffers between calls.
 pub trait NeighbourSearch: Send {
     /// The method's command-line name (e.g. `cell-list`).
