@@ -3,7 +3,7 @@
 //! `series.csv.partial` and `failure.json` instead.
 
 use crate::scene::Scene;
-use crate::sph::{Flume, FlumeStats, SimError, Stage, StageObserver};
+use crate::sph::{FlumeStats, SimError, Stage, StageObserver};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -111,7 +111,7 @@ pub fn run_scene(scene: &Scene, out: &Path, progress: bool) -> Result<Summary, R
     }
 
     let t_wall = Instant::now();
-    let mut flume = Flume::new(scene.params.clone(), scene.geometry.clone());
+    let mut flume = scene.flume();
     let mut csv = BufWriter::new(File::create(&partial).map_err(io(&partial))?);
     write!(csv, "t").map_err(io(&partial))?;
     for p in &scene.probes {

@@ -212,3 +212,69 @@ fn still_water_bed_pressure_is_rho_g_h_and_particles_stay_still() {
         }
     }
 }
+
+/// Crest time (s, parabola through the highest sample and its neighbours) and crest elevation (m) of a gauge.
+fn crest(t: &[f64], eta: &[f64]) -> (f64, f64) {
+    let i = (1..eta.len() - 1)
+        .max_by(|&a, &b| eta[a].total_cmp(&eta[b]))
+        .unwrap();
+    let (a, b, c) = (eta[i - 1], eta[i], eta[i + 1]);
+    let d = 0.5 * (a - c) / (a - 2.0 * b + c);
+    (t[i] + d * (t[i + 1] - t[i]), b - 0.25 * (a - c) * d)
+}
+
+/// A Goring solitary wave, H/d = 0.2 in d = 0.1 m at dx = 0.005 m (H/dx = 4: a coarse version of the seed's
+/// §3.2 case, from its scene file with overrides): the crest celerity between gauges 0.75 m and 1.75 m from the
+/// paddle against √(g(d + H)) (reference: shared/reference/waves/solitary_first_order.csv's formula).
+/// Not met yet (issue 4 is open): measured 0.987 m/s against 1.085 m/s (−9.1 %), crest loss 10 % over 1 m.
+#[test]
+#[ignore = "target missed (issue 4 open): celerity −9.1 % at H/dx = 4, against ±1 %; about 90 s"]
+fn solitary_wave_celerity_matches_boussinesq() {
+    let sets: Vec<String> = [
+        "sph.dx_m=0.005",
+        "sph.h_over_dx=1.3",
+        "sph.kernel=\"cubic_spline\"",
+        "sph.boundary={method=\"mirror_particles\",layers=3}",
+        "tank.length_m=2.3",
+        "fluid.0.width_m=2.25",
+        "run.end_time_s=2.8",
+        "paddle.motion.wave_height_m=0.02",
+        "probes=[{name=\"g1\",kind=\"surface_elevation\",x_m=0.8},{name=\"g2\",kind=\"surface_elevation\",x_m=1.8}]",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let scene = Scene::load(
+        &root().join("examples/scenes/solitary_zheng2012.toml"),
+        &sets,
+    )
+    .unwrap();
+    let mut flume = scene.flume();
+    let (mut t, mut g1, mut g2) = (vec![], vec![], vec![]);
+    for k in 0..=560 {
+        flume
+            .advance_to(k as f64 * 0.005)
+            .expect("solitary wave runs");
+        let o = flume.observe(&scene.probes);
+        t.push(o.t_s);
+        g1.push(o.values[0]);
+        g2.push(o.values[1]);
+    }
+    let ((t1, e1), (t2, e2)) = (crest(&t, &g1), crest(&t, &g2));
+    let (d, h) = (0.1, 0.02);
+    let c_theory = (9.81f64 * (d + h)).sqrt();
+    let c = 1.0 / (t2 - t1);
+    let err = (c - c_theory) / c_theory;
+    println!(
+        "solitary H/d = 0.2, dx = 0.005 m: crest celerity {c:.4} m/s vs √(g(d+H)) {c_theory:.4} m/s ({:+.2} %); crest {:.4} m at 0.75 m, {:.4} m at 1.75 m (H = {h} m; loss over 1 m {:.1} %)",
+        100.0 * err,
+        e1,
+        e2,
+        100.0 * (e1 - e2) / e1
+    );
+    assert!(
+        t2 < 2.75,
+        "the crest must pass the far gauge inside the run"
+    );
+    assert!(err.abs() <= 0.01, "celerity off by {:.2} %", 100.0 * err);
+}

@@ -7,6 +7,7 @@ use crate::sph::{
     BoundaryMethod, DensityDiffusion, FluidBlock, FreeSurfaceRule, Geometry, Integrator,
     KernelKind, Params, Probe, ProbeKind, Tank, TimeStepControl, WallId,
 };
+use crate::sph::{PaddleGeom, PaddleMotion};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -27,6 +28,9 @@ pub struct SceneFile {
     pub tank: TankSpec,
     /// Rectangles of water at rest at t = 0 (at least one).
     pub fluid: Vec<FluidSpec>,
+    /// A piston wavemaker. None by default.
+    #[serde(default)]
+    pub paddle: Option<PaddleSpec>,
     /// What to record. Each probe becomes a column of `series.csv`, headed by its name.
     #[serde(default)]
     pub probes: Vec<ProbeSpec>,
@@ -129,6 +133,26 @@ fn yes() -> bool {
     true
 }
 
+/// A piston wavemaker: a vertical line of paddle particles (plus mirror lines behind it) whose face rests at
+/// `x_rest_m`, moved as a whole by `motion`. Fluid must lie to its right.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PaddleSpec {
+    /// Face position at rest (m from the back wall); room behind it for the boundary lines and the backward
+    /// stroke is checked.
+    pub x_rest_m: f64,
+    /// Height above the bed (m). Default: the tank's height.
+    #[serde(default)]
+    pub height_m: Option<f64>,
+    /// How it moves. Default still.
+    #[serde(default = "still_motion")]
+    pub motion: PaddleMotion,
+}
+
+fn still_motion() -> PaddleMotion {
+    PaddleMotion::Still
+}
+
 /// A rectangle of water at rest (hydrostatic), by its lower-left corner.
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -163,6 +187,14 @@ pub enum ProbeSpec {
     },
     /// Normal force on a wall (N per metre of width), positive into the wall.
     WallForce { name: String, wall: WallId },
+    /// Free-surface elevation (m) above the still level at x.
+    SurfaceElevation {
+        name: String,
+        /// (m)
+        x_m: f64,
+    },
+    /// Force of the fluid on the paddle (N per metre of width), positive pushing it back.
+    PaddleForce { name: String },
 }
 
 impl ProbeSpec {
@@ -171,7 +203,9 @@ impl ProbeSpec {
             ProbeSpec::SurgeFront { name }
             | ProbeSpec::ColumnHeight { name }
             | ProbeSpec::Pressure { name, .. }
-            | ProbeSpec::WallForce { name, .. } => name,
+            | ProbeSpec::WallForce { name, .. }
+            | ProbeSpec::SurfaceElevation { name, .. }
+            | ProbeSpec::PaddleForce { name } => name,
         }
     }
 }
@@ -186,6 +220,19 @@ pub struct Scene {
     pub probes: Vec<Probe>,
     pub end_time_s: f64,
     pub output_interval_s: f64,
+    pub paddle_motion: PaddleMotion,
+}
+
+impl Scene {
+    /// A flume at t = 0 with this scene's paddle drive.
+    pub fn flume(&self) -> crate::sph::Flume {
+        let mut f = crate::sph::Flume::new(self.params.clone(), self.geometry.clone());
+        let g = self.params.gravity_m_s2[0].hypot(self.params.gravity_m_s2[1]);
+        if self.geometry.tank.paddle.is_some() {
+            f.set_paddle_drive(self.paddle_motion.drive(self.geometry.still_level_m(), g));
+        }
+        f
+    }
 }
 
 /// Why a scene was rejected.
@@ -412,6 +459,7 @@ impl SceneFile {
             length_m: pos("tank.length_m", self.tank.length_m)?,
             height_m: pos("tank.height_m", self.tank.height_m)?,
             right_wall: self.tank.right_wall,
+            paddle: None,
         };
         if self.fluid.is_empty() {
             return Err(bad("fluid", "at least one fluid block is needed".into()));
@@ -470,6 +518,87 @@ impl SceneFile {
             .iter()
             .map(|b| b.y_m + b.height_m)
             .fold(0.0, f64::max);
+        let mut tank = tank;
+        let mut paddle_motion = PaddleMotion::Still;
+        if let Some(p) = &self.paddle {
+            let x_rest = pos("paddle.x_rest_m", p.x_rest_m)?;
+            let height = match p.height_m {
+                Some(h) => pos("paddle.height_m", h)?,
+                None => tank.height_m,
+            };
+            if height > tank.height_m + eps {
+                return Err(bad(
+                    "paddle.height_m",
+                    format!("{height} m is above the tank's walls ({} m)", tank.height_m),
+                ));
+            }
+            if height < top {
+                return Err(bad(
+                    "paddle.height_m",
+                    format!("{height} m is below the water ({top} m): water would pass over it"),
+                ));
+            }
+            let (back, forward) = match p.motion {
+                PaddleMotion::Still => (0.0, 0.0),
+                PaddleMotion::SolitaryGoring1978 {
+                    wave_height_m,
+                    depth_m,
+                } => {
+                    let h = pos("paddle.motion.wave_height_m", wave_height_m)?;
+                    let d = pos("paddle.motion.depth_m", depth_m.unwrap_or(top))?;
+                    if h >= d {
+                        return Err(bad(
+                            "paddle.motion.wave_height_m",
+                            format!("{h} m is not below the depth {d} m"),
+                        ));
+                    }
+                    (0.0, crate::sph::paddle::Goring::new(h, d, g).stroke())
+                }
+                PaddleMotion::RegularBiesel {
+                    wave_height_m,
+                    period_s,
+                    depth_m,
+                    ramp_s,
+                } => {
+                    let h = pos("paddle.motion.wave_height_m", wave_height_m)?;
+                    let t = pos("paddle.motion.period_s", period_s)?;
+                    let d = pos("paddle.motion.depth_m", depth_m.unwrap_or(top))?;
+                    if let Some(r) = ramp_s {
+                        if !(r.is_finite() && r >= 0.0) {
+                            return Err(bad(
+                                "paddle.motion.ramp_s",
+                                format!("must be ≥ 0, got {r}"),
+                            ));
+                        }
+                    }
+                    let half = 0.5 * crate::sph::paddle::Biesel::new(h, t, d, 0.0, g).stroke();
+                    (half, half)
+                }
+            };
+            let behind = (layers as f64 + 1.0) * dx;
+            if x_rest - back < behind {
+                return Err(bad(
+                    "paddle.x_rest_m",
+                    format!("{x_rest} m leaves no room behind the paddle: it needs {behind:.4} m for its boundary lines plus {back:.4} m of backward stroke"),
+                ));
+            }
+            if x_rest + forward > tank.length_m - 4.0 * dx {
+                return Err(bad("paddle.x_rest_m", format!("the stroke ({forward:.4} m forward from {x_rest} m) reaches the far end of the tank")));
+            }
+            for (i, b) in blocks.iter().enumerate() {
+                if b.x_m < x_rest - eps {
+                    return Err(bad(
+                        &format!("fluid[{i}].x_m"),
+                        format!("{} m is behind the paddle face at {x_rest} m", b.x_m),
+                    ));
+                }
+            }
+            tank.paddle = Some(PaddleGeom {
+                x_rest_m: x_rest,
+                height_m: height,
+            });
+            paddle_motion = p.motion;
+        }
         let v_max = match s.expected_speed_m_s {
             Some(v) => pos("sph.expected_speed_m_s", v)?,
             None => (2.0 * g * top).sqrt(),
@@ -556,7 +685,31 @@ impl SceneFile {
                             "the tank has no right wall".into(),
                         ));
                     }
+                    if wall == WallId::Paddle && tank.paddle.is_none() {
+                        return Err(bad(
+                            &format!("probes[{i}].wall"),
+                            "the scene has no paddle".into(),
+                        ));
+                    }
                     ProbeKind::WallForce { wall }
+                }
+                ProbeSpec::SurfaceElevation { x_m, .. } => {
+                    if !(x_m >= 0.0 && x_m <= tank.length_m) {
+                        return Err(bad(
+                            &format!("probes[{i}].x_m"),
+                            format!("{x_m} m is outside the tank"),
+                        ));
+                    }
+                    ProbeKind::SurfaceElevation { x_m }
+                }
+                ProbeSpec::PaddleForce { .. } => {
+                    if tank.paddle.is_none() {
+                        return Err(bad(
+                            &format!("probes[{i}].kind"),
+                            "paddle_force needs a [paddle]".into(),
+                        ));
+                    }
+                    ProbeKind::PaddleForce
                 }
             };
             probes.push(Probe {
@@ -576,6 +729,7 @@ impl SceneFile {
             probes,
             end_time_s: end,
             output_interval_s: interval,
+            paddle_motion,
         })
     }
 }

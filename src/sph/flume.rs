@@ -3,8 +3,9 @@
 use super::error::{FailureKind, SimError, Stage};
 use super::methods::{FreeSurfaceRule, TimeStepControl};
 use super::nnps::{CellList, NeighbourList, Points};
+use super::paddle::{PaddleDrive, PaddleState, Still};
 use super::params::{eos, Geometry, Params};
-use super::particles::Particles;
+use super::particles::{ParticleKind, Particles};
 use super::physics::{pack, PairModel, PairState, RateStats, Rates};
 use rayon::prelude::*;
 
@@ -61,6 +62,12 @@ pub struct Flume {
     /// `[xmin, xmax, ymin, ymax]` (m): leaving it is a failure.
     domain: [f64; 4],
     failed: Option<SimError>,
+    /// What moves the paddle, its particles' indices and rest abscissae.
+    drive: Box<dyn PaddleDrive>,
+    paddle_idx: Vec<u32>,
+    paddle_rest_x: Vec<f64>,
+    /// Fastest paddle speed seen (m/s), for the neighbour-list margin.
+    paddle_speed: f64,
 }
 
 impl Flume {
@@ -105,13 +112,50 @@ impl Flume {
             },
             domain,
             failed: None,
+            drive: Box::new(Still),
+            paddle_idx: Vec::new(),
+            paddle_rest_x: Vec::new(),
+            paddle_speed: 0.0,
             params,
             geometry,
             ps,
         };
+        for i in 0..f.ps.n_boundary {
+            if f.ps.boundary_kind[i] == ParticleKind::Paddle {
+                f.paddle_idx.push(i as u32);
+                f.paddle_rest_x.push(f.ps.x[i]);
+            }
+        }
         f.rebuild_neighbours();
         f.update_pressure();
         f
+    }
+
+    /// Drive the paddle from now on. The drive is read at the stages' own times (t, t + dt/2, t + dt); it must be
+    /// C¹ and should start from rest at the current time (see [`super::paddle`]).
+    pub fn set_paddle_drive(&mut self, drive: Box<dyn PaddleDrive>) {
+        self.drive = drive;
+        let t = self.time_s;
+        self.move_paddle(t);
+    }
+
+    /// The paddle's displacement from rest and velocity now.
+    pub fn paddle(&self) -> PaddleState {
+        self.drive.at(self.time_s)
+    }
+
+    /// Put the paddle particles where the drive says at `t_s`.
+    fn move_paddle(&mut self, t_s: f64) {
+        if self.paddle_idx.is_empty() {
+            return;
+        }
+        let PaddleState { x_m, u_m_s } = self.drive.at(t_s);
+        for (k, &i) in self.paddle_idx.iter().enumerate() {
+            self.ps.x[i as usize] = self.paddle_rest_x[k] + x_m;
+            self.ps.vx[i as usize] = u_m_s;
+            self.ps.vy[i as usize] = 0.0;
+        }
+        self.paddle_speed = self.paddle_speed.max(u_m_s.abs());
     }
 
     pub fn params(&self) -> &Params {
@@ -200,15 +244,22 @@ impl Flume {
         let stats = timed(obs, Stage::Forces, || self.rates());
         let (dt, lands) = self.choose_dt(stats, t_limit_s)?;
         // 3. Predictor: half a step.
-        timed(obs, Stage::Predict, || self.predict(dt));
+        let t_new = if lands { t_limit_s } else { self.time_s + dt };
+        timed(obs, Stage::Predict, || {
+            self.predict(dt);
+            self.move_paddle(self.time_s + 0.5 * dt);
+        });
         // 4. Pressure and rates at the half step.
         timed(obs, Stage::Pressure, || self.update_pressure());
         timed(obs, Stage::ForcesHalf, || self.rates());
         // 5. Corrector: the full step.
-        timed(obs, Stage::Correct, || self.correct(dt));
+        timed(obs, Stage::Correct, || {
+            self.correct(dt);
+            self.move_paddle(t_new);
+        });
         // 6. Pressure of the new state, so that what probes read is consistent.
         timed(obs, Stage::Pressure, || self.update_pressure());
-        self.time_s = if lands { t_limit_s } else { self.time_s + dt };
+        self.time_s = t_new;
         self.stats.steps += 1;
         self.stats.last_dt_s = dt;
         self.stats.min_dt_s = self.stats.min_dt_s.min(dt);
@@ -287,8 +338,17 @@ impl Flume {
                 (self.ps.x[i] - self.ref_x[i]).powi(2) + (self.ps.y[i] - self.ref_y[i]).powi(2)
             })
             .reduce(|| 0.0, f64::max);
+        let d2 = self
+            .paddle_idx
+            .iter()
+            .map(|&i| i as usize)
+            .fold(d2, |m, i| {
+                m.max(
+                    (self.ps.x[i] - self.ref_x[i]).powi(2) + (self.ps.y[i] - self.ref_y[i]).powi(2),
+                )
+            });
         // Two particles approach by at most twice the largest displacement; keep room for the coming step.
-        let ahead = 2.0 * self.max_speed * self.stats.last_dt_s;
+        let ahead = 2.0 * self.max_speed.max(self.paddle_speed) * self.stats.last_dt_s;
         let skin = self.list_radius - 2.0 * self.params.h_m;
         let reach = 2.0 * (d2.sqrt() + ahead);
         reach.is_nan() || reach >= skin
@@ -675,6 +735,58 @@ mod tests {
             "{e}"
         );
         assert!(e.particle.is_some());
+    }
+
+    #[test]
+    fn paddle_particles_follow_their_drive_exactly() {
+        let text = r#"
+            [run]
+            end_time_s = 0.1
+            [sph]
+            dx_m = 0.01
+            [tank]
+            length_m = 1.0
+            height_m = 0.3
+            [paddle]
+            x_rest_m = 0.1
+            motion = { method = "regular_biesel", wave_height_m = 0.02, period_s = 0.8, ramp_s = 0.05 }
+            [[fluid]]
+            x_m = 0.1
+            width_m = 0.9
+            height_m = 0.15
+            [[probes]]
+            name = "f"
+            kind = "paddle_force"
+        "#;
+        let s = Scene::from_text(Path::new("p.toml"), text, &[]).unwrap();
+        let mut f = s.flume();
+        // At rest the water pushes on the paddle with its hydrostatic thrust ρ g d² / 2, within 5 %.
+        let thrust = 1000.0 * 9.81 * 0.15f64.powi(2) / 2.0;
+        let force = f.observe(&s.probes).values[0];
+        assert!(
+            (force - thrust).abs() < 0.05 * thrust,
+            "paddle force {force} N/m vs hydrostatic {thrust} N/m"
+        );
+        let rest: Vec<(usize, f64)> = f
+            .paddle_idx
+            .iter()
+            .map(|&i| (i as usize, f.ps.x[i as usize]))
+            .collect();
+        assert!(
+            rest.len() >= 3 * 30,
+            "three lines of paddle particles up the tank's height"
+        );
+        for t in [0.03, 0.07, 0.1] {
+            f.advance_to(t).unwrap();
+            let st = f.paddle();
+            assert!(st.x_m != 0.0);
+            for &(i, x0) in &rest {
+                assert_eq!(f.ps.x[i], x0 + st.x_m);
+                assert_eq!(f.ps.vx[i], st.u_m_s);
+            }
+        }
+        // Pushing into the water raises the force.
+        assert!(f.observe(&s.probes).values[0] > force);
     }
 
     #[test]

@@ -80,6 +80,17 @@ pub struct Tank {
     pub height_m: f64,
     /// Whether the right (far) wall exists.
     pub right_wall: bool,
+    /// A piston wavemaker, if any.
+    pub paddle: Option<PaddleGeom>,
+}
+
+/// A vertical piston of paddle particles whose face rests at `x_rest_m`; fluid lies to its right.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PaddleGeom {
+    /// Face position at rest (m).
+    pub x_rest_m: f64,
+    /// Height of the paddle above the bed (m).
+    pub height_m: f64,
 }
 
 /// A rectangle of fluid at rest, lower-left corner `(x_m, y_m)`, initialised hydrostatically.
@@ -96,6 +107,16 @@ pub struct FluidBlock {
 pub struct Geometry {
     pub tank: Tank,
     pub fluid: Vec<FluidBlock>,
+}
+
+impl Geometry {
+    /// Still water level (m above the bed): the highest fluid top.
+    pub fn still_level_m(&self) -> f64 {
+        self.fluid
+            .iter()
+            .map(|b| b.y_m + b.height_m)
+            .fold(0.0, f64::max)
+    }
 }
 
 /// The named walls of a tank.
@@ -115,6 +136,8 @@ pub enum WallId {
     Left,
     Bed,
     Right,
+    /// The wavemaker's particles.
+    Paddle,
 }
 
 impl WallId {
@@ -124,6 +147,7 @@ impl WallId {
             WallId::Left => [-1.0, 0.0],
             WallId::Bed => [0.0, -1.0],
             WallId::Right => [1.0, 0.0],
+            WallId::Paddle => [-1.0, 0.0],
         }
     }
     pub fn name(self) -> &'static str {
@@ -131,6 +155,7 @@ impl WallId {
             WallId::Left => "left",
             WallId::Bed => "bed",
             WallId::Right => "right",
+            WallId::Paddle => "paddle",
         }
     }
 }

@@ -16,7 +16,8 @@ pub enum ParticleKind {
     Wall,
     /// The seed's mirror particle: pressure copied from its nearest wall particle.
     Mirror,
-    /// Moving wavemaker particle (prescribed motion).
+    /// Moving wavemaker particle (prescribed motion); the face line behaves as `Wall`, the lines behind as
+    /// `Mirror`, by position in the boundary order.
     Paddle,
 }
 
@@ -81,6 +82,17 @@ impl Particles {
             for i in 0..nxi {
                 b.push(((i as f64 + 0.5) * dxb, -off, WallId::Bed, k));
             }
+            if let Some(paddle) = &tank.paddle {
+                let nyp = (paddle.height_m / dx).round().max(1.0) as i64;
+                for j in 0..nyp {
+                    b.push((
+                        paddle.x_rest_m - off,
+                        (j as f64 + 0.5) * dx,
+                        WallId::Paddle,
+                        k,
+                    ));
+                }
+            }
             // Corners belong to the bed; their line is the larger of the two offsets.
             for k2 in 0..layers {
                 let layer = k.max(k2);
@@ -109,7 +121,9 @@ impl Particles {
         };
         for (i, &(x, y, wall, layer)) in b.iter().enumerate() {
             ps.push(x, y);
-            ps.boundary_kind.push(if evolving(layer) {
+            ps.boundary_kind.push(if wall == WallId::Paddle {
+                ParticleKind::Paddle
+            } else if evolving(layer) {
                 ParticleKind::Wall
             } else {
                 ParticleKind::Mirror

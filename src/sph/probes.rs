@@ -20,6 +20,14 @@ pub enum ProbeKind {
     /// Normal force of the fluid on a wall (N per metre of flume width), positive pushing into the wall: the sum
     /// of every fluid–wall pair force (pressure, viscosity, repulsion) on that wall's boundary particles.
     WallForce { wall: WallId },
+    /// Free-surface elevation η (m) above the still level at abscissa `x_m`: the highest point on the vertical
+    /// line where the kernel-interpolated fluid fraction `Σ_b (m/ρ_b) W(r − r_b)` is ≥ 0.5 (found by marching down
+    /// in steps of h, then bisection to 1e-3 dx), minus the still level. A dry line reads the bed, −d. Keep gauges
+    /// more than 2h from walls, where the fraction is truncated.
+    SurfaceElevation { x_m: f64 },
+    /// Force of the fluid on the paddle (N per metre of width), positive pushing it back: the wall force of its
+    /// particles.
+    PaddleForce,
 }
 
 /// A named probe.
@@ -37,7 +45,8 @@ impl Probe {
             ProbeKind::Pressure { x_m, y_m } => (Some(x_m), Some(y_m)),
             ProbeKind::SurgeFront => (None, Some(0.0)),
             ProbeKind::ColumnHeight => (Some(0.0), None),
-            ProbeKind::WallForce { .. } => (None, None),
+            ProbeKind::WallForce { .. } | ProbeKind::PaddleForce => (None, None),
+            ProbeKind::SurfaceElevation { x_m } => (Some(x_m), None),
         }
     }
     pub fn kind_name(&self) -> &'static str {
@@ -46,6 +55,8 @@ impl Probe {
             ProbeKind::ColumnHeight => "column_height",
             ProbeKind::Pressure { .. } => "pressure",
             ProbeKind::WallForce { .. } => "wall_force",
+            ProbeKind::SurfaceElevation { .. } => "surface_elevation",
+            ProbeKind::PaddleForce => "paddle_force",
         }
     }
 }
@@ -83,7 +94,54 @@ impl Flume {
                 .fold(f64::NAN, f64::max),
             ProbeKind::Pressure { x_m, y_m } => self.pressure_at(x_m, y_m),
             ProbeKind::WallForce { wall } => self.wall_force(wall),
+            ProbeKind::PaddleForce => self.wall_force(WallId::Paddle),
+            ProbeKind::SurfaceElevation { x_m } => {
+                self.surface_at(x_m) - self.geometry().still_level_m()
+            }
         }
+    }
+
+    /// Kernel-interpolated fluid fraction at a point.
+    fn fluid_fraction(&self, px: f64, py: f64) -> f64 {
+        let ps = self.particles();
+        let nb = ps.n_boundary;
+        let k = self.model().kernel();
+        let r2max = k.support() * k.support();
+        let m = self.params().particle_mass();
+        let mut phi = 0.0;
+        self.cells().for_each_candidate(px, py, |j| {
+            if j >= nb {
+                let (dx, dy) = (px - ps.x[j], py - ps.y[j]);
+                let r2 = dx * dx + dy * dy;
+                if r2 < r2max {
+                    phi += k.w(r2.sqrt()) * m / ps.rho[j];
+                }
+            }
+        });
+        phi
+    }
+
+    /// Height of the free surface above the bed at `x` (see [`ProbeKind::SurfaceElevation`]).
+    fn surface_at(&self, x: f64) -> f64 {
+        let h = self.params().h_m;
+        let mut y = self.geometry().tank.height_m;
+        while y > 0.0 && self.fluid_fraction(x, y) < 0.5 {
+            y -= h;
+        }
+        if y <= 0.0 {
+            return 0.0;
+        }
+        // φ(y) ≥ 0.5 > φ(y + h): bisect.
+        let (mut lo, mut hi) = (y, y + h);
+        while hi - lo > 1e-3 * self.params().dx_m {
+            let mid = 0.5 * (lo + hi);
+            if self.fluid_fraction(x, mid) >= 0.5 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
     }
 
     fn pressure_at(&self, px: f64, py: f64) -> f64 {

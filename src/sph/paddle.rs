@@ -1,0 +1,314 @@
+//! The wavemaker: a vertical piston of paddle particles, and what drives it.
+//!
+//! A drive gives the paddle's displacement from rest X(t) (m, positive into the flume) and velocity U(t) (m/s).
+//! Every drive here is C¹ from t = 0 (X(0) = U(0) = 0): jumps in position or velocity blow SPH up, which is why
+//! the seed smooths its irregular signal.
+
+use serde::{Deserialize, Serialize};
+
+/// Paddle displacement (m) and velocity (m/s) at one time.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PaddleState {
+    pub x_m: f64,
+    pub u_m_s: f64,
+}
+
+/// Something that moves the paddle. Pure: the same time gives the same state.
+pub trait PaddleDrive: Send + Sync {
+    fn at(&self, t_s: f64) -> PaddleState;
+}
+
+/// A paddle at rest.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Still;
+
+impl PaddleDrive for Still {
+    fn at(&self, _t_s: f64) -> PaddleState {
+        PaddleState::default()
+    }
+}
+
+/// Prescribed paddle motions, as a scene names them.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
+pub enum PaddleMotion {
+    /// Paddle at rest.
+    Still,
+    /// Solitary wave by Goring (1978), first-order Boussinesq (the seed's eq. 1.11):
+    /// `dX/dt = c η(X, t) / (d + η(X, t))`, `η = H sech²(k(c t − X) − k x_c)`, `k = √(3H/(4d³))`,
+    /// `c = √(g(d + H))`; total stroke `S = 2H/(k d)`. The crest leaves the paddle `3.8/(k c)` s after the start
+    /// (so that the motion starts from rest to within sech²(3.8) = 0.2 %), and a smoothstep over that lead-in
+    /// makes the start exactly C¹.
+    SolitaryGoring1978 {
+        /// Wave height H (m).
+        wave_height_m: f64,
+        /// Still water depth d (m). Default: the highest fluid top above the bed.
+        #[serde(default)]
+        depth_m: Option<f64>,
+    },
+    /// Regular waves from a piston, first-order Biesel transfer function
+    /// `H/S = 2(cosh 2kd − 1)/(sinh 2kd + 2kd)`, with a smoothstep ramp over the first periods.
+    /// Second-order correction of spurious free harmonics is not applied.
+    RegularBiesel {
+        /// Wave height H (m).
+        wave_height_m: f64,
+        /// Period T (s).
+        period_s: f64,
+        /// Still water depth d (m). Default: the highest fluid top above the bed.
+        #[serde(default)]
+        depth_m: Option<f64>,
+        /// Ramp-up time (s). Default 2 periods.
+        #[serde(default)]
+        ramp_s: Option<f64>,
+    },
+}
+
+/// `s(τ) = 3τ² − 2τ³` on [0, 1] and its derivative: the C¹ smoothstep used for every start.
+fn smoothstep(t: f64, duration: f64) -> (f64, f64) {
+    if duration <= 0.0 || t >= duration {
+        return (1.0, 0.0);
+    }
+    if t <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let tau = t / duration;
+    (
+        tau * tau * (3.0 - 2.0 * tau),
+        6.0 * tau * (1.0 - tau) / duration,
+    )
+}
+
+/// Wavenumber k (1/m) of linear waves of angular frequency ω in depth d: `ω² = g k tanh(k d)` (Newton).
+pub fn dispersion_k(omega: f64, depth: f64, g: f64) -> f64 {
+    let mut k = omega * omega / g / (omega * omega * depth / g).sqrt().tanh().max(1e-12);
+    for _ in 0..50 {
+        let t = (k * depth).tanh();
+        let f = g * k * t - omega * omega;
+        let df = g * t + g * k * depth * (1.0 - t * t);
+        let step = f / df;
+        k -= step;
+        if step.abs() < 1e-14 * k {
+            break;
+        }
+    }
+    k
+}
+
+/// Biesel's piston transfer function H/S.
+pub fn biesel_height_over_stroke(k: f64, depth: f64) -> f64 {
+    let kd2 = 2.0 * k * depth;
+    2.0 * (kd2.cosh() - 1.0) / (kd2.sinh() + kd2)
+}
+
+/// Goring's solitary-wave paddle.
+#[derive(Clone, Copy, Debug)]
+pub struct Goring {
+    h: f64,
+    d: f64,
+    k: f64,
+    c: f64,
+    /// Time shift: the crest's phase k(c t − X) starts at −`lead`.
+    lead: f64,
+    x0: f64,
+    ramp: f64,
+}
+
+impl Goring {
+    pub fn new(wave_height_m: f64, depth_m: f64, g: f64) -> Goring {
+        let (h, d) = (wave_height_m, depth_m);
+        let k = (3.0 * h / (4.0 * d * d * d)).sqrt();
+        let c = (g * (d + h)).sqrt();
+        let lead = 3.8;
+        let mut s = Goring {
+            h,
+            d,
+            k,
+            c,
+            lead,
+            x0: 0.0,
+            ramp: lead / (k * c),
+        };
+        s.x0 = s.raw(0.0).0;
+        s
+    }
+    /// Total stroke S = 2H/(k d) (m).
+    pub fn stroke(&self) -> f64 {
+        2.0 * self.h / (self.k * self.d)
+    }
+    /// Goring's motion before the start correction: X solves `X = (H/(kd)) (1 + tanh(k(c t − X) − lead))`.
+    fn raw(&self, t: f64) -> (f64, f64) {
+        let a = self.h / (self.k * self.d);
+        let mut x = a;
+        for _ in 0..60 {
+            let th = (self.k * (self.c * t - x) - self.lead).tanh();
+            let f = x - a * (1.0 + th);
+            let df = 1.0 + a * self.k * (1.0 - th * th);
+            let step = f / df;
+            x -= step;
+            if step.abs() < 1e-15 * a.max(1e-12) {
+                break;
+            }
+        }
+        let sech2 = 1.0 - (self.k * (self.c * t - x) - self.lead).tanh().powi(2);
+        let eta = self.h * sech2;
+        (x, self.c * eta / (self.d + eta))
+    }
+}
+
+impl PaddleDrive for Goring {
+    fn at(&self, t_s: f64) -> PaddleState {
+        let (x, u) = self.raw(t_s.max(0.0));
+        let (s, ds) = smoothstep(t_s, self.ramp);
+        PaddleState {
+            x_m: s * (x - self.x0),
+            u_m_s: ds * (x - self.x0) + s * u,
+        }
+    }
+}
+
+/// First-order Biesel piston for regular waves, ramped in.
+#[derive(Clone, Copy, Debug)]
+pub struct Biesel {
+    half_stroke: f64,
+    omega: f64,
+    ramp: f64,
+}
+
+impl Biesel {
+    pub fn new(wave_height_m: f64, period_s: f64, depth_m: f64, ramp_s: f64, g: f64) -> Biesel {
+        let omega = 2.0 * std::f64::consts::PI / period_s;
+        let k = dispersion_k(omega, depth_m, g);
+        let stroke = wave_height_m / biesel_height_over_stroke(k, depth_m);
+        Biesel {
+            half_stroke: 0.5 * stroke,
+            omega,
+            ramp: ramp_s,
+        }
+    }
+    /// Full stroke S (m).
+    pub fn stroke(&self) -> f64 {
+        2.0 * self.half_stroke
+    }
+}
+
+impl PaddleDrive for Biesel {
+    fn at(&self, t_s: f64) -> PaddleState {
+        // X = (S/2) sin ωt starts at rest in position but not in velocity: the ramp makes it C¹.
+        let t = t_s.max(0.0);
+        let (s, ds) = smoothstep(t, self.ramp);
+        let (sin, cos) = (self.omega * t).sin_cos();
+        let x = self.half_stroke * sin;
+        PaddleState {
+            x_m: s * x,
+            u_m_s: ds * x + s * self.half_stroke * self.omega * cos,
+        }
+    }
+}
+
+impl PaddleMotion {
+    /// The drive, with depth defaulting to `still_depth_m`.
+    pub fn drive(&self, still_depth_m: f64, g: f64) -> Box<dyn PaddleDrive> {
+        match *self {
+            PaddleMotion::Still => Box::new(Still),
+            PaddleMotion::SolitaryGoring1978 {
+                wave_height_m,
+                depth_m,
+            } => Box::new(Goring::new(
+                wave_height_m,
+                depth_m.unwrap_or(still_depth_m),
+                g,
+            )),
+            PaddleMotion::RegularBiesel {
+                wave_height_m,
+                period_s,
+                depth_m,
+                ramp_s,
+            } => Box::new(Biesel::new(
+                wave_height_m,
+                period_s,
+                depth_m.unwrap_or(still_depth_m),
+                ramp_s.unwrap_or(2.0 * period_s),
+                g,
+            )),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Central difference of X against U, and the start at rest.
+    fn check_c1(d: &dyn PaddleDrive, t_end: f64) {
+        assert_eq!(d.at(0.0), PaddleState::default());
+        let e = 1e-6;
+        for i in 1..400 {
+            let t = i as f64 * t_end / 400.0;
+            let fd = (d.at(t + e).x_m - d.at(t - e).x_m) / (2.0 * e);
+            let u = d.at(t).u_m_s;
+            assert!(
+                (fd - u).abs() <= 1e-6 + 1e-4 * u.abs(),
+                "t = {t}: dX/dt {fd} vs U {u}"
+            );
+        }
+        // Velocity continuous: no jump between neighbouring samples finer than the motion's scale.
+        let mut prev = d.at(0.0).u_m_s;
+        for i in 1..20000 {
+            let u = d.at(i as f64 * t_end / 20000.0).u_m_s;
+            assert!((u - prev).abs() < 1e-2, "velocity jump at sample {i}");
+            prev = u;
+        }
+    }
+
+    #[test]
+    fn goring_paddle_is_c1_and_travels_its_stroke() {
+        let g = Goring::new(0.018, 0.1, 9.81);
+        check_c1(&g, 6.0);
+        // Reference table: shared/reference/waves/solitary_first_order.csv gives S = √(16 H d / 3).
+        let s_ref = (16.0f64 * 0.018 * 0.1 / 3.0).sqrt();
+        assert!((g.stroke() - s_ref).abs() < 1e-12 * s_ref);
+        let end = g.at(20.0).x_m;
+        assert!(
+            (end - g.stroke()).abs() < 0.003 * g.stroke(),
+            "travel {end} vs stroke {}",
+            g.stroke()
+        );
+    }
+
+    #[test]
+    fn biesel_paddle_is_c1_and_matches_the_transfer_function() {
+        let b = Biesel::new(0.1, 1.0, 0.65, 2.0, 9.81);
+        check_c1(&b, 6.0);
+        let k = dispersion_k(2.0 * std::f64::consts::PI, 0.65, 9.81);
+        // ω² = g k tanh(kd)
+        assert!(((2.0 * std::f64::consts::PI).powi(2) - 9.81 * k * (k * 0.65).tanh()).abs() < 1e-9);
+        let amp = (0..1000)
+            .map(|i| b.at(3.0 + i as f64 * 1e-3).x_m.abs())
+            .fold(0.0, f64::max);
+        assert!((2.0 * amp - b.stroke()).abs() < 1e-4 * b.stroke());
+    }
+
+    /// Wavelength and Biesel stroke against `shared/reference/waves/regular_wave_cases.csv` (4 decimals).
+    #[test]
+    fn dispersion_and_stroke_match_the_reference_table() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../shared/reference/waves/regular_wave_cases.csv");
+        let text =
+            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let mut rows = 0;
+        for line in text
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.starts_with("d_m"))
+        {
+            let v: Vec<f64> = line.split(',').map(|x| x.trim().parse().unwrap()).collect();
+            let (d, t, h, l_ref, s_ref) = (v[0], v[1], v[2], v[3], v[8]);
+            let k = dispersion_k(2.0 * std::f64::consts::PI / t, d, 9.81);
+            let l = 2.0 * std::f64::consts::PI / k;
+            let s = Biesel::new(h, t, d, 0.0, 9.81).stroke();
+            assert!((l - l_ref).abs() <= 6e-5, "d {d} T {t}: L {l} vs {l_ref}");
+            assert!((s - s_ref).abs() <= 6e-5, "d {d} T {t}: S {s} vs {s_ref}");
+            rows += 1;
+        }
+        assert!(rows >= 3);
+    }
+}
