@@ -224,22 +224,24 @@ fn crest(t: &[f64], eta: &[f64]) -> (f64, f64) {
 }
 
 /// A Goring solitary wave, H/d = 0.2 in d = 0.1 m at dx = 0.005 m (H/dx = 4: a coarse version of the seed's
-/// §3.2 case, from its scene file with overrides): the crest celerity between gauges 0.75 m and 1.75 m from the
-/// paddle against √(g(d + H)) (reference: shared/reference/waves/solitary_first_order.csv's formula).
-/// Not met yet (issue 4 is open): measured 0.987 m/s against 1.085 m/s (−9.1 %), crest loss 10 % over 1 m.
+/// §3.2 case, from its scene file with overrides): the crest celerity between gauges 0.75 m and 2.25 m from the
+/// paddle (1.5 m from the far wall, so its reflection stays out) against √(g(d + H)) (reference:
+/// shared/reference/waves/solitary_first_order.csv's formula). Not met yet (issue 4 is open): measured 1.040 m/s
+/// against 1.085 m/s (−4.1 %), crest 0.0216 m falling to 0.0185 m over the 1.5 m; crest-to-crest speeds between
+/// intermediate gauges scatter from 0.98 to 1.11 m/s, so a pulse-centroid or cross-correlation estimate is due.
 #[test]
-#[ignore = "target missed (issue 4 open): celerity −9.1 % at H/dx = 4, against ±1 %; about 90 s"]
+#[ignore = "target missed (issue 4 open): celerity −4.1 % at H/dx = 4, against ±1 %; about 3 min"]
 fn solitary_wave_celerity_matches_boussinesq() {
     let sets: Vec<String> = [
         "sph.dx_m=0.005",
         "sph.h_over_dx=1.3",
         "sph.kernel=\"cubic_spline\"",
         "sph.boundary={method=\"mirror_particles\",layers=3}",
-        "tank.length_m=2.3",
-        "fluid.0.width_m=2.25",
-        "run.end_time_s=2.8",
+        "tank.length_m=3.8",
+        "fluid.0.width_m=3.75",
+        "run.end_time_s=3.2",
         "paddle.motion.wave_height_m=0.02",
-        "probes=[{name=\"g1\",kind=\"surface_elevation\",x_m=0.8},{name=\"g2\",kind=\"surface_elevation\",x_m=1.8}]",
+        "probes=[{name=\"g1\",kind=\"surface_elevation\",x_m=0.8},{name=\"g2\",kind=\"surface_elevation\",x_m=2.3}]",
     ]
     .iter()
     .map(|s| s.to_string())
@@ -251,7 +253,7 @@ fn solitary_wave_celerity_matches_boussinesq() {
     .unwrap();
     let mut flume = scene.flume();
     let (mut t, mut g1, mut g2) = (vec![], vec![], vec![]);
-    for k in 0..=560 {
+    for k in 0..=640 {
         flume
             .advance_to(k as f64 * 0.005)
             .expect("solitary wave runs");
@@ -263,17 +265,17 @@ fn solitary_wave_celerity_matches_boussinesq() {
     let ((t1, e1), (t2, e2)) = (crest(&t, &g1), crest(&t, &g2));
     let (d, h) = (0.1, 0.02);
     let c_theory = (9.81f64 * (d + h)).sqrt();
-    let c = 1.0 / (t2 - t1);
+    let c = 1.5 / (t2 - t1);
     let err = (c - c_theory) / c_theory;
     println!(
-        "solitary H/d = 0.2, dx = 0.005 m: crest celerity {c:.4} m/s vs √(g(d+H)) {c_theory:.4} m/s ({:+.2} %); crest {:.4} m at 0.75 m, {:.4} m at 1.75 m (H = {h} m; loss over 1 m {:.1} %)",
+        "solitary H/d = 0.2, dx = 0.005 m: crest celerity {c:.4} m/s vs √(g(d+H)) {c_theory:.4} m/s ({:+.2} %); crest {:.4} m at 0.75 m, {:.4} m at 2.25 m (H = {h} m; loss over 1.5 m {:.1} %)",
         100.0 * err,
         e1,
         e2,
         100.0 * (e1 - e2) / e1
     );
     assert!(
-        t2 < 2.75,
+        t2 < 3.15,
         "the crest must pass the far gauge inside the run"
     );
     assert!(err.abs() <= 0.01, "celerity off by {:.2} %", 100.0 * err);
