@@ -3,7 +3,9 @@
 use super::error::{FailureKind, SimError, Stage};
 use super::methods::{FreeSurfaceRule, TimeStepControl};
 use super::nnps::{CellList, NeighbourList, Points};
-use super::paddle::{PaddleDrive, PaddleState, Still};
+use super::paddle::{
+    CommandDrive, CommandError, CommandLimits, PaddleCommand, PaddleDrive, PaddleState, Still,
+};
 use super::params::{eos, Geometry, Params};
 use super::particles::{ParticleKind, Particles};
 use super::physics::{pack, PairModel, PairState, RateStats, Rates};
@@ -28,6 +30,8 @@ pub struct FlumeStats {
     /// Smallest and largest step taken so far (s).
     pub min_dt_s: f64,
     pub max_dt_s: f64,
+    /// Paddle commands refused (each with its reason, returned to the caller).
+    pub rejected_paddle_commands: u64,
 }
 
 /// A 2D WCSPH flume. See the crate docs for the contract.
@@ -68,6 +72,8 @@ pub struct Flume {
     paddle_rest_x: Vec<f64>,
     /// Fastest paddle speed seen (m/s), for the neighbour-list margin.
     paddle_speed: f64,
+    /// External commands, when they drive the paddle instead of `drive`.
+    commands: Option<CommandDrive>,
 }
 
 impl Flume {
@@ -116,6 +122,7 @@ impl Flume {
             paddle_idx: Vec::new(),
             paddle_rest_x: Vec::new(),
             paddle_speed: 0.0,
+            commands: None,
             params,
             geometry,
             ps,
@@ -135,13 +142,48 @@ impl Flume {
     /// C¹ and should start from rest at the current time (see [`super::paddle`]).
     pub fn set_paddle_drive(&mut self, drive: Box<dyn PaddleDrive>) {
         self.drive = drive;
+        self.commands = None;
         let t = self.time_s;
         self.move_paddle(t);
     }
 
+    /// Let external commands drive the paddle from now on (see [`CommandDrive`] for the contract). The paddle
+    /// must be at rest now, which it is at t = 0 and under [`super::paddle::Still`].
+    pub fn use_paddle_commands(&mut self, limits: CommandLimits) -> Result<(), CommandError> {
+        if self.paddle_idx.is_empty() {
+            return Err(CommandError::NotCommanded);
+        }
+        if self.paddle() != PaddleState::default() {
+            return Err(CommandError::NotAtRest);
+        }
+        self.commands = Some(CommandDrive::new(limits));
+        Ok(())
+    }
+
+    /// Hand one command to the paddle. A rejected command changes nothing and is counted in
+    /// [`FlumeStats::rejected_paddle_commands`].
+    pub fn push_paddle_command(&mut self, cmd: PaddleCommand) -> Result<(), CommandError> {
+        let now = self.time_s;
+        let r = match &mut self.commands {
+            Some(c) => c.push(now, cmd),
+            None => Err(CommandError::NotCommanded),
+        };
+        if r.is_err() {
+            self.stats.rejected_paddle_commands += 1;
+        }
+        r
+    }
+
+    fn drive_at(&self, t_s: f64) -> PaddleState {
+        match &self.commands {
+            Some(c) => c.at(t_s),
+            None => self.drive.at(t_s),
+        }
+    }
+
     /// The paddle's displacement from rest and velocity now.
     pub fn paddle(&self) -> PaddleState {
-        self.drive.at(self.time_s)
+        self.drive_at(self.time_s)
     }
 
     /// Put the paddle particles where the drive says at `t_s`.
@@ -149,7 +191,7 @@ impl Flume {
         if self.paddle_idx.is_empty() {
             return;
         }
-        let PaddleState { x_m, u_m_s } = self.drive.at(t_s);
+        let PaddleState { x_m, u_m_s } = self.drive_at(t_s);
         for (k, &i) in self.paddle_idx.iter().enumerate() {
             self.ps.x[i as usize] = self.paddle_rest_x[k] + x_m;
             self.ps.vx[i as usize] = u_m_s;
@@ -622,6 +664,7 @@ fn permute<T: Copy + Send + Sync>(a: &mut [T], perm: &[u32], scratch: &mut Vec<T
 mod tests {
     use super::*;
     use crate::scene::Scene;
+    use crate::sph::paddle::{CommandError, CommandLimits, PaddleCommand};
     use std::path::Path;
 
     fn small_dam_break(extra: &[&str]) -> Flume {
@@ -787,6 +830,65 @@ mod tests {
         }
         // Pushing into the water raises the force.
         assert!(f.observe(&s.probes).values[0] > force);
+    }
+
+    #[test]
+    fn external_commands_drive_the_paddle_and_bad_ones_are_counted() {
+        let text = r#"
+            [run]
+            end_time_s = 0.1
+            [sph]
+            dx_m = 0.01
+            [tank]
+            length_m = 1.0
+            height_m = 0.3
+            [paddle]
+            x_rest_m = 0.1
+            [[fluid]]
+            x_m = 0.1
+            width_m = 0.9
+            height_m = 0.15
+        "#;
+        let s = Scene::from_text(Path::new("c.toml"), text, &[]).unwrap();
+        let mut f = s.flume();
+        let limits = CommandLimits {
+            max_travel_m: 0.05,
+            max_speed_m_s: 0.2,
+            brake_s: 0.05,
+        };
+        f.use_paddle_commands(limits).unwrap();
+        let i = f.paddle_idx[0] as usize;
+        let x_rest = f.ps.x[i];
+        f.push_paddle_command(PaddleCommand {
+            t_s: 0.05,
+            x_m: 0.005,
+            u_m_s: 0.1,
+        })
+        .unwrap();
+        assert!(f
+            .push_paddle_command(PaddleCommand {
+                t_s: 0.04,
+                x_m: 0.0,
+                u_m_s: 0.0
+            })
+            .is_err());
+        assert!(f
+            .push_paddle_command(PaddleCommand {
+                t_s: 0.08,
+                x_m: f64::NAN,
+                u_m_s: 0.0
+            })
+            .is_err());
+        assert_eq!(f.stats().rejected_paddle_commands, 2);
+        f.advance_to(0.05).unwrap();
+        assert!((f.ps.x[i] - (x_rest + 0.005)).abs() < 1e-12);
+        assert!((f.ps.vx[i] - 0.1).abs() < 1e-12);
+        // A flume without a paddle refuses commands.
+        let mut g = small_dam_break(&[]);
+        assert_eq!(
+            g.use_paddle_commands(limits),
+            Err(CommandError::NotCommanded)
+        );
     }
 
     #[test]

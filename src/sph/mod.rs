@@ -15,7 +15,9 @@ pub use error::{FailureKind, SimError, Stage};
 pub use flume::{Flume, FlumeStats, StageObserver};
 pub use kernel::{Kernel, KernelKind};
 pub use methods::*;
-pub use paddle::{PaddleDrive, PaddleMotion, PaddleState};
+pub use paddle::{
+    CommandError, CommandLimits, PaddleCommand, PaddleDrive, PaddleMotion, PaddleState,
+};
 pub use params::{FluidBlock, Geometry, PaddleGeom, Params, Tank, WallId};
 pub use particles::{ParticleKind, Particles};
 pub use probes::{Observation, Probe, ProbeKind};

@@ -312,3 +312,310 @@ mod tests {
         assert!(rows >= 3);
     }
 }
+
+/// One external paddle command: reach displacement `x_m` (m from rest, positive into the flume) with velocity
+/// `u_m_s` (m/s) at simulated time `t_s` (s).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct PaddleCommand {
+    pub t_s: f64,
+    pub x_m: f64,
+    pub u_m_s: f64,
+}
+
+/// Limits a command must respect, along the whole path to it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CommandLimits {
+    /// Largest |X| (m).
+    pub max_travel_m: f64,
+    /// Largest |U| (m/s).
+    pub max_speed_m_s: f64,
+    /// After the last command the paddle brakes to rest over this time (s).
+    pub brake_s: f64,
+}
+
+/// Why a command was not applied. Nothing changes when one is rejected.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CommandError {
+    #[error("the paddle is not taking commands (no paddle, or a prescribed motion drives it)")]
+    NotCommanded,
+    #[error("commands can only take over a paddle at rest")]
+    NotAtRest,
+    #[error("command has a non-finite value (t = {t_s}, x = {x_m}, u = {u_m_s})")]
+    NonFinite { t_s: f64, x_m: f64, u_m_s: f64 },
+    #[error(
+        "command time {t_s} s is not after {after_s} s (the present, or the last accepted command)"
+    )]
+    NotAfter { t_s: f64, after_s: f64 },
+    #[error(
+        "the path to this command reaches |x| = {reach_m:.4} m, over the travel limit {limit_m} m"
+    )]
+    Travel { reach_m: f64, limit_m: f64 },
+    #[error("the path to this command reaches |u| = {reach_m_s:.4} m/s, over the speed limit {limit_m_s} m/s")]
+    Speed { reach_m_s: f64, limit_m_s: f64 },
+}
+
+/// A knot of the paddle's path: time, displacement, velocity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Knot {
+    t: f64,
+    x: f64,
+    u: f64,
+}
+
+/// The paddle following external commands: the one interpolation contract the bus, the FMU and replay share.
+///
+/// - Between knots the path is the cubic Hermite through both knots' positions and velocities, so position and
+///   velocity are continuous (C¹) whatever arrives. The first knot is rest at t = 0.
+/// - A command is for a future time: when it arrives at `now` past the last knot, the present state is pinned as
+///   a knot first, so the path already travelled never changes.
+/// - After the last knot the paddle brakes to rest over `brake_s` (a Hermite to u = 0, ending at x + u·brake/2),
+///   then holds. Nothing is extrapolated beyond that.
+/// - A command that is non-finite, not after the present and the last knot, or whose path would pass the travel
+///   or speed limit is rejected with the reason and not applied.
+#[derive(Clone, Debug)]
+pub struct CommandDrive {
+    limits: CommandLimits,
+    knots: Vec<Knot>,
+}
+
+/// Hermite position and velocity between knots `a` and `b` at time `t`.
+fn hermite(a: &Knot, b: &Knot, t: f64) -> (f64, f64) {
+    let h = b.t - a.t;
+    let s = ((t - a.t) / h).clamp(0.0, 1.0);
+    let (s2, s3) = (s * s, s * s * s);
+    let (h00, h10, h01, h11) = (
+        2.0 * s3 - 3.0 * s2 + 1.0,
+        s3 - 2.0 * s2 + s,
+        -2.0 * s3 + 3.0 * s2,
+        s3 - s2,
+    );
+    let (d00, d10, d01, d11) = (
+        6.0 * s2 - 6.0 * s,
+        3.0 * s2 - 4.0 * s + 1.0,
+        -6.0 * s2 + 6.0 * s,
+        3.0 * s2 - 2.0 * s,
+    );
+    let x = h00 * a.x + h10 * h * a.u + h01 * b.x + h11 * h * b.u;
+    let u = (d00 * a.x + d01 * b.x) / h + d10 * a.u + d11 * b.u;
+    (x, u)
+}
+
+/// Largest |x| and |u| along the Hermite from `a` to `b`, by dense sampling (64 points: a cubic's extremum is
+/// found to well under 0.1 % of its range).
+fn hermite_extremes(a: &Knot, b: &Knot) -> (f64, f64) {
+    (0..=64).fold((0.0f64, 0.0f64), |(mx, mu), i| {
+        let t = a.t + (b.t - a.t) * i as f64 / 64.0;
+        let (x, u) = hermite(a, b, t);
+        (mx.max(x.abs()), mu.max(u.abs()))
+    })
+}
+
+impl CommandDrive {
+    pub fn new(limits: CommandLimits) -> CommandDrive {
+        CommandDrive {
+            limits,
+            knots: vec![Knot {
+                t: 0.0,
+                x: 0.0,
+                u: 0.0,
+            }],
+        }
+    }
+
+    /// The brake segment after the last knot.
+    fn brake(&self) -> (Knot, Knot) {
+        let k = *self.knots.last().expect("the first knot is never removed");
+        let end = Knot {
+            t: k.t + self.limits.brake_s,
+            x: k.x + 0.5 * k.u * self.limits.brake_s,
+            u: 0.0,
+        };
+        (k, end)
+    }
+
+    /// Accept `cmd` at simulated time `now_s`, or say why not (and change nothing).
+    pub fn push(&mut self, now_s: f64, cmd: PaddleCommand) -> Result<(), CommandError> {
+        let PaddleCommand { t_s, x_m, u_m_s } = cmd;
+        if !(t_s.is_finite() && x_m.is_finite() && u_m_s.is_finite()) {
+            return Err(CommandError::NonFinite { t_s, x_m, u_m_s });
+        }
+        let last = self
+            .knots
+            .last()
+            .expect("the first knot is never removed")
+            .t;
+        let after = now_s.max(last);
+        if t_s <= after {
+            return Err(CommandError::NotAfter {
+                t_s,
+                after_s: after,
+            });
+        }
+        let pinned = (now_s > last).then(|| {
+            let s = self.at(now_s);
+            Knot {
+                t: now_s,
+                x: s.x_m,
+                u: s.u_m_s,
+            }
+        });
+        let from = pinned.unwrap_or(*self.knots.last().expect("non-empty"));
+        let to = Knot {
+            t: t_s,
+            x: x_m,
+            u: u_m_s,
+        };
+        let brake_end = {
+            let b = self.limits.brake_s;
+            Knot {
+                t: to.t + b,
+                x: to.x + 0.5 * to.u * b,
+                u: 0.0,
+            }
+        };
+        let (x1, u1) = hermite_extremes(&from, &to);
+        let (x2, u2) = if self.limits.brake_s > 0.0 {
+            hermite_extremes(&to, &brake_end)
+        } else {
+            (0.0, 0.0)
+        };
+        let (reach_x, reach_u) = (x1.max(x2).max(x_m.abs()), u1.max(u2).max(u_m_s.abs()));
+        if reach_x > self.limits.max_travel_m {
+            return Err(CommandError::Travel {
+                reach_m: reach_x,
+                limit_m: self.limits.max_travel_m,
+            });
+        }
+        if reach_u > self.limits.max_speed_m_s {
+            return Err(CommandError::Speed {
+                reach_m_s: reach_u,
+                limit_m_s: self.limits.max_speed_m_s,
+            });
+        }
+        if let Some(p) = pinned {
+            self.knots.push(p);
+        }
+        self.knots.push(to);
+        Ok(())
+    }
+
+    /// Time of the last accepted command (s), 0 before any.
+    pub fn last_command_s(&self) -> f64 {
+        self.knots.last().map_or(0.0, |k| k.t)
+    }
+}
+
+impl PaddleDrive for CommandDrive {
+    fn at(&self, t_s: f64) -> PaddleState {
+        let i = self.knots.partition_point(|k| k.t <= t_s);
+        let (x, u) = if i >= self.knots.len() {
+            let (a, b) = self.brake();
+            if self.limits.brake_s > 0.0 && t_s < b.t {
+                hermite(&a, &b, t_s)
+            } else {
+                (b.x, 0.0)
+            }
+        } else if i == 0 {
+            (0.0, 0.0)
+        } else {
+            hermite(&self.knots[i - 1], &self.knots[i], t_s)
+        };
+        PaddleState { x_m: x, u_m_s: u }
+    }
+}
+
+#[cfg(test)]
+mod command_tests {
+    use super::*;
+
+    fn limits() -> CommandLimits {
+        CommandLimits {
+            max_travel_m: 0.2,
+            max_speed_m_s: 0.5,
+            brake_s: 0.1,
+        }
+    }
+
+    fn cmd(t_s: f64, x_m: f64, u_m_s: f64) -> PaddleCommand {
+        PaddleCommand { t_s, x_m, u_m_s }
+    }
+
+    /// X and U sampled densely: U matches dX/dt and neither jumps.
+    fn assert_c1(d: &CommandDrive, t_end: f64) {
+        let n = 40000;
+        let dt = t_end / n as f64;
+        let mut prev = d.at(0.0);
+        for i in 1..=n {
+            let s = d.at(i as f64 * dt);
+            assert!(
+                (s.x_m - prev.x_m).abs() <= 0.5 * dt * 1.01 + 1e-12,
+                "position jump at {}",
+                i as f64 * dt
+            );
+            assert!(
+                (s.u_m_s - prev.u_m_s).abs() < 0.05,
+                "velocity jump at {}",
+                i as f64 * dt
+            );
+            let fd = (s.x_m - prev.x_m) / dt;
+            assert!(
+                (fd - 0.5 * (s.u_m_s + prev.u_m_s)).abs() < 1e-3,
+                "dX/dt ≠ U at {}",
+                i as f64 * dt
+            );
+            prev = s;
+        }
+    }
+
+    #[test]
+    fn commands_are_met_exactly_and_the_path_is_c1() {
+        let mut d = CommandDrive::new(limits());
+        d.push(0.0, cmd(0.5, 0.05, 0.1)).unwrap();
+        d.push(0.2, cmd(1.0, 0.1, 0.0)).unwrap();
+        // Arrives late (at 1.3 s, after the last knot): the present is pinned first.
+        let before = d.at(1.3);
+        d.push(1.3, cmd(1.9, -0.02, -0.05)).unwrap();
+        assert_eq!(
+            d.at(1.3),
+            before,
+            "the path already travelled does not change"
+        );
+        for (t, x, u) in [(0.5, 0.05, 0.1), (1.0, 0.1, 0.0), (1.9, -0.02, -0.05)] {
+            let s = d.at(t);
+            assert!(
+                (s.x_m - x).abs() < 1e-12 && (s.u_m_s - u).abs() < 1e-12,
+                "at {t}: {s:?}"
+            );
+        }
+        assert_c1(&d, 2.3);
+        // Brakes to rest after the last command, then holds.
+        assert_eq!(d.at(5.0).u_m_s, 0.0);
+        assert!((d.at(5.0).x_m - (-0.02 - 0.5 * 0.05 * 0.1)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_commands_are_rejected_with_a_reason_and_change_nothing() {
+        let mut d = CommandDrive::new(limits());
+        d.push(0.0, cmd(0.5, 0.05, 0.0)).unwrap();
+        let snapshot: Vec<PaddleState> = (0..100).map(|i| d.at(i as f64 * 0.01)).collect();
+        let cases = [
+            (cmd(f64::NAN, 0.0, 0.0), "non-finite"),
+            (cmd(1.0, f64::INFINITY, 0.0), "non-finite"),
+            (cmd(0.4, 0.0, 0.0), "not after"),
+            (cmd(0.5, 0.0, 0.0), "not after"),
+            (cmd(1.0, 0.3, 0.0), "travel"),
+            // Within the travel limit, but too fast to get there in time.
+            (cmd(0.6, 0.19, 0.0), "speed"),
+            // Within both limits at the knot, but the path overshoots the travel limit on the way.
+            (cmd(1.5, 0.19, 0.45), "travel"),
+            (cmd(2.0, 0.1, 0.9), "speed"),
+        ];
+        for (c, why) in cases {
+            let e = d.push(0.1, c).unwrap_err();
+            assert!(e.to_string().contains(why), "{c:?}: {e}");
+        }
+        let after: Vec<PaddleState> = (0..100).map(|i| d.at(i as f64 * 0.01)).collect();
+        assert_eq!(snapshot, after);
+        assert_eq!(d.last_command_s(), 0.5);
+    }
+}
