@@ -31,6 +31,9 @@ pub struct SceneFile {
     /// A piston wavemaker. None by default.
     #[serde(default)]
     pub paddle: Option<PaddleSpec>,
+    /// A wave-absorbing sponge layer at the far end. None by default.
+    #[serde(default)]
+    pub sponge: Option<SpongeSpec>,
     /// What to record. Each probe becomes a column of `series.csv`, headed by its name.
     #[serde(default)]
     pub probes: Vec<ProbeSpec>,
@@ -151,6 +154,25 @@ pub struct PaddleSpec {
 
 fn still_motion() -> PaddleMotion {
     PaddleMotion::Still
+}
+
+/// A sponge layer: fluid velocities beyond `x_start_m` are damped by `exp(−σ_max ξ² dt)` each step, with
+/// `ξ = min(1, (x − x_start_m)/(x_end_m − x_start_m))` (quadratic ramp of the damping rate).
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SpongeSpec {
+    /// Where damping starts (m).
+    pub x_start_m: f64,
+    /// Where it reaches full strength (m). Default: the tank's length.
+    #[serde(default)]
+    pub x_end_m: Option<f64>,
+    /// σ_max (1/s). Default 10.
+    #[serde(default = "default_sponge_strength")]
+    pub strength_per_s: f64,
+}
+
+fn default_sponge_strength() -> f64 {
+    10.0
 }
 
 /// A rectangle of water at rest (hydrostatic), by its lower-left corner.
@@ -599,6 +621,31 @@ impl SceneFile {
             });
             paddle_motion = p.motion;
         }
+        let sponge = match &self.sponge {
+            None => None,
+            Some(sp) => {
+                let x_end = sp.x_end_m.unwrap_or(tank.length_m);
+                if !(sp.x_start_m.is_finite()
+                    && sp.x_start_m >= 0.0
+                    && sp.x_start_m < x_end
+                    && x_end <= tank.length_m + eps)
+                {
+                    return Err(bad(
+                        "sponge.x_start_m",
+                        format!(
+                            "[{}, {x_end}] m must satisfy 0 ≤ start < end ≤ the tank's length {} m",
+                            sp.x_start_m, tank.length_m
+                        ),
+                    ));
+                }
+                let strength = pos("sponge.strength_per_s", sp.strength_per_s)?;
+                Some(crate::sph::params::Sponge {
+                    x_start_m: sp.x_start_m,
+                    x_end_m: x_end,
+                    strength_per_s: strength,
+                })
+            }
+        };
         let v_max = match s.expected_speed_m_s {
             Some(v) => pos("sph.expected_speed_m_s", v)?,
             None => (2.0 * g * top).sqrt(),
@@ -725,6 +772,7 @@ impl SceneFile {
             geometry: Geometry {
                 tank,
                 fluid: blocks,
+                sponge,
             },
             probes,
             end_time_s: end,
@@ -806,6 +854,11 @@ mod tests {
             (m.replace("end_time_s = 0.1", "end_time_s = \"soon\""), vec![], "end_time_s"),
             (m.clone(), vec!["sph.kernel=\"gaussian\""], "gaussian"),
             (m.clone(), vec!["nodot"], "key.path=value"),
+            (m.clone(), vec!["sponge={x_start_m=2.0}"], "sponge.x_start_m"),
+            (m.clone(), vec!["sponge={x_start_m=0.2,strength_per_s=-1}"], "sponge.strength_per_s"),
+            (m.clone(), vec!["paddle={x_rest_m=0.001}"], "paddle.x_rest_m"),
+            (m.clone(), vec!["paddle={x_rest_m=0.2}"], "fluid[0].x_m"),
+            (m.clone(), vec!["paddle={x_rest_m=0.05,motion={method=\"solitary_goring1978\",wave_height_m=0.5}}"], "paddle.motion.wave_height_m"),
         ];
         for (text, sets, field) in cases {
             let e = err(&text, &sets);

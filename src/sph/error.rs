@@ -18,18 +18,21 @@ pub enum Stage {
     ForcesHalf,
     /// Full-step correction, free-surface rule, boundary density floor.
     Correct,
+    /// Sponge-layer damping (only in scenes that have one).
+    Sponge,
     /// Blow-up checks: non-finite values, domain, density bounds.
     Check,
 }
 
 impl Stage {
-    pub const ALL: [Stage; 7] = [
+    pub const ALL: [Stage; 8] = [
         Stage::Neighbours,
         Stage::Forces,
         Stage::Predict,
         Stage::Pressure,
         Stage::ForcesHalf,
         Stage::Correct,
+        Stage::Sponge,
         Stage::Check,
     ];
     pub fn name(self) -> &'static str {
@@ -40,6 +43,7 @@ impl Stage {
             Stage::Predict => "predict",
             Stage::ForcesHalf => "forces_half",
             Stage::Correct => "correct",
+            Stage::Sponge => "sponge",
             Stage::Check => "check",
         }
     }

@@ -299,6 +299,9 @@ impl Flume {
             self.correct(dt);
             self.move_paddle(t_new);
         });
+        if self.geometry.sponge.is_some() {
+            timed(obs, Stage::Sponge, || self.damp(dt));
+        }
         // 6. Pressure of the new state, so that what probes read is consistent.
         timed(obs, Stage::Pressure, || self.update_pressure());
         self.time_s = t_new;
@@ -562,6 +565,27 @@ impl Flume {
         for i in 0..ne {
             ps.rho[i] = density(i, ps.rho[i]).max(floor);
         }
+    }
+
+    /// The sponge layer's velocity damping (see [`super::params::Sponge`]).
+    fn damp(&mut self, dt: f64) {
+        let Some(sp) = self.geometry.sponge else {
+            return;
+        };
+        let nb = self.ps.n_boundary;
+        let ps = &mut self.ps;
+        ps.vx[nb..]
+            .par_iter_mut()
+            .zip(&mut ps.vy[nb..])
+            .zip(&ps.x[nb..])
+            .with_min_len(4096)
+            .for_each(|((vx, vy), &x)| {
+                if x > sp.x_start_m {
+                    let f = sp.factor(x, dt);
+                    *vx *= f;
+                    *vy *= f;
+                }
+            });
     }
 
     /// First offending particle (lowest index, so the report does not depend on threads), and the top speed.
@@ -889,6 +913,50 @@ mod tests {
             g.use_paddle_commands(limits),
             Err(CommandError::NotCommanded)
         );
+    }
+
+    #[test]
+    fn sponge_damps_velocities_by_its_documented_law_and_nowhere_else() {
+        let base = r#"
+            [run]
+            end_time_s = 0.1
+            [sph]
+            dx_m = 0.01
+            [tank]
+            length_m = 1.0
+            height_m = 0.3
+            [[fluid]]
+            width_m = 1.0
+            height_m = 0.1
+        "#;
+        let plain = Scene::from_text(Path::new("a.toml"), base, &[]).unwrap();
+        let with =
+            base.to_string() + "[sponge]\nx_start_m = 0.5\nx_end_m = 0.9\nstrength_per_s = 50\n";
+        let damped = Scene::from_text(Path::new("b.toml"), &with, &[]).unwrap();
+        let sp = damped.geometry.sponge.unwrap();
+        let (mut a, mut b) = (plain.flume(), damped.flume());
+        for f in [&mut a, &mut b] {
+            for i in f.ps.n_boundary..f.ps.len() {
+                f.ps.vx[i] = 0.05;
+            }
+        }
+        let dt = a.step().unwrap();
+        assert_eq!(b.step().unwrap(), dt);
+        let (mut inside, mut outside) = (0, 0);
+        for i in a.ps.n_boundary..a.ps.len() {
+            assert_eq!(a.ps.id[i], b.ps.id[i]);
+            let f = sp.factor(a.ps.x[i], dt);
+            assert_eq!(b.ps.vx[i], a.ps.vx[i] * f);
+            assert_eq!(b.ps.vy[i], a.ps.vy[i] * f);
+            if a.ps.x[i] > sp.x_end_m {
+                assert!((f - (-50.0 * dt).exp()).abs() < 1e-15);
+                inside += 1;
+            } else if a.ps.x[i] <= sp.x_start_m {
+                assert_eq!(f, 1.0);
+                outside += 1;
+            }
+        }
+        assert!(inside > 0 && outside > 0);
     }
 
     #[test]

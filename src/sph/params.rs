@@ -107,6 +107,28 @@ pub struct FluidBlock {
 pub struct Geometry {
     pub tank: Tank,
     pub fluid: Vec<FluidBlock>,
+    /// A wave-absorbing zone, if any.
+    pub sponge: Option<Sponge>,
+}
+
+/// A sponge layer: after each step, fluid velocities with `x > x_start_m` are multiplied by
+/// `exp(−σ_max ξ² dt)`, `ξ = min(1, (x − x_start_m)/(x_end_m − x_start_m))`: a quadratic ramp in damping rate,
+/// so the wave meets no sudden change (after Israeli & Orszag 1981's absorbing layers).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sponge {
+    pub x_start_m: f64,
+    pub x_end_m: f64,
+    /// σ_max (1/s).
+    pub strength_per_s: f64,
+}
+
+impl Sponge {
+    /// The velocity factor over a step `dt_s` at abscissa `x_m`.
+    #[inline]
+    pub fn factor(&self, x_m: f64, dt_s: f64) -> f64 {
+        let xi = ((x_m - self.x_start_m) / (self.x_end_m - self.x_start_m)).clamp(0.0, 1.0);
+        (-self.strength_per_s * xi * xi * dt_s).exp()
+    }
 }
 
 impl Geometry {
