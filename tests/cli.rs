@@ -111,6 +111,61 @@ fn same_scene_gives_bit_identical_series_on_one_and_two_threads_and_run_to_run()
     assert!(series[1] == series[2], "two runs on 2 threads differ");
 }
 
+/// The paddle and the surface gauges too: a coarse solitary wave, 1 thread against 2.
+#[test]
+fn paddle_run_is_bit_identical_on_one_and_two_threads() {
+    let scene = root()
+        .join("examples/scenes/solitary_zheng2012.toml")
+        .display()
+        .to_string();
+    let mut series = vec![];
+    for threads in ["1", "2"] {
+        let out = tmp(&format!("paddle{threads}"));
+        let o = run_scene(
+            &scene,
+            &out,
+            &[
+                "--threads",
+                threads,
+                "--set",
+                "sph.dx_m=0.01",
+                "--set",
+                "sph.h_over_dx=1.3",
+                "--set",
+                "sph.kernel=\"cubic_spline\"",
+                "--set",
+                "sph.boundary={method=\"mirror_particles\",layers=3}",
+                "--set",
+                "run.end_time_s=1.0",
+                "--set",
+                "run.output_interval_s=0.02",
+            ],
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        series.push(std::fs::read_to_string(out.join("series.csv")).unwrap());
+    }
+    assert_eq!(
+        series[0].lines().next(),
+        Some("t,eta_1.5m,eta_2.5m,eta_3.5m,paddle_force")
+    );
+    assert!(
+        series[0] == series[1],
+        "1 and 2 threads differ with a moving paddle"
+    );
+    // The paddle has moved the water: its force changed from the hydrostatic start.
+    let force: Vec<f64> = series[0]
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(
+        force
+            .iter()
+            .any(|&f| (f - force[0]).abs() > 0.05 * force[0].abs()),
+        "{force:?}"
+    );
+}
+
 fn assert_nothing_finished(out: &Path) {
     assert!(
         !out.join("series.csv").exists(),
