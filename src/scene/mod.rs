@@ -31,6 +31,9 @@ pub struct SceneFile {
     /// A piston wavemaker. None by default.
     #[serde(default)]
     pub paddle: Option<PaddleSpec>,
+    /// A plane beach from `x_toe_m` to the tank's far end. None by default.
+    #[serde(default)]
+    pub beach: Option<BeachSpec>,
     /// A wave-absorbing sponge layer at the far end. None by default.
     #[serde(default)]
     pub sponge: Option<SpongeSpec>,
@@ -156,6 +159,21 @@ fn still_motion() -> PaddleMotion {
     PaddleMotion::Still
 }
 
+/// A plane beach rising from the bed at `x_toe_m` to the tank's far end. Give its slope as `one_in` (1:s) or as
+/// `angle_deg`, not both. Fluid within dx/2 of the beach or under it is left out.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BeachSpec {
+    /// Toe of the beach (m from the back wall).
+    pub x_toe_m: f64,
+    /// Slope as 1:s (s horizontal for 1 vertical), e.g. 19.85.
+    #[serde(default)]
+    pub one_in: Option<f64>,
+    /// Slope angle (degrees above horizontal).
+    #[serde(default)]
+    pub angle_deg: Option<f64>,
+}
+
 /// A sponge layer: fluid velocities beyond `x_start_m` are damped by `exp(−σ_max ξ² dt)` each step, with
 /// `ξ = min(1, (x − x_start_m)/(x_end_m − x_start_m))` (quadratic ramp of the damping rate).
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
@@ -217,6 +235,9 @@ pub enum ProbeSpec {
     },
     /// Force of the fluid on the paddle (N per metre of width), positive pushing it back.
     PaddleForce { name: String },
+    /// Run-up (m): height above the still level of the highest fluid within 2h of the beach, or of the right
+    /// wall when there is no beach.
+    Runup { name: String },
 }
 
 impl ProbeSpec {
@@ -227,7 +248,8 @@ impl ProbeSpec {
             | ProbeSpec::Pressure { name, .. }
             | ProbeSpec::WallForce { name, .. }
             | ProbeSpec::SurfaceElevation { name, .. }
-            | ProbeSpec::PaddleForce { name } => name,
+            | ProbeSpec::PaddleForce { name }
+            | ProbeSpec::Runup { name } => name,
         }
     }
 }
@@ -482,6 +504,7 @@ impl SceneFile {
             height_m: pos("tank.height_m", self.tank.height_m)?,
             right_wall: self.tank.right_wall,
             paddle: None,
+            beach: None,
         };
         if self.fluid.is_empty() {
             return Err(bad("fluid", "at least one fluid block is needed".into()));
@@ -621,6 +644,42 @@ impl SceneFile {
             });
             paddle_motion = p.motion;
         }
+        if let Some(b) = &self.beach {
+            let tan = match (b.one_in, b.angle_deg) {
+                (Some(s), None) => 1.0 / pos("beach.one_in", s)?,
+                (None, Some(a)) if a.is_finite() && a > 0.0 && a < 90.0 => a.to_radians().tan(),
+                (None, Some(a)) => {
+                    return Err(bad("beach.angle_deg", format!("{a} is outside (0, 90)")))
+                }
+                _ => {
+                    return Err(bad(
+                        "beach.one_in",
+                        "give exactly one of one_in and angle_deg".into(),
+                    ))
+                }
+            };
+            if !(b.x_toe_m.is_finite() && b.x_toe_m >= 0.0 && b.x_toe_m < tank.length_m) {
+                return Err(bad(
+                    "beach.x_toe_m",
+                    format!("{} m is outside [0, {}) m", b.x_toe_m, tank.length_m),
+                ));
+            }
+            if let Some(p) = &tank.paddle {
+                if b.x_toe_m < p.x_rest_m + 0.1 * tank.length_m {
+                    return Err(bad(
+                        "beach.x_toe_m",
+                        format!(
+                            "{} m is too close to the paddle at {} m",
+                            b.x_toe_m, p.x_rest_m
+                        ),
+                    ));
+                }
+            }
+            tank.beach = Some(crate::sph::params::Beach {
+                x_toe_m: b.x_toe_m,
+                tan_beta: tan,
+            });
+        }
         let sponge = match &self.sponge {
             None => None,
             Some(sp) => {
@@ -748,6 +807,15 @@ impl SceneFile {
                         ));
                     }
                     ProbeKind::SurfaceElevation { x_m }
+                }
+                ProbeSpec::Runup { .. } => {
+                    if tank.beach.is_none() && !tank.right_wall {
+                        return Err(bad(
+                            &format!("probes[{i}].kind"),
+                            "runup needs a beach or a right wall".into(),
+                        ));
+                    }
+                    ProbeKind::Runup
                 }
                 ProbeSpec::PaddleForce { .. } => {
                     if tank.paddle.is_none() {

@@ -689,6 +689,7 @@ mod tests {
     use super::*;
     use crate::scene::Scene;
     use crate::sph::paddle::{CommandError, CommandLimits, PaddleCommand};
+    use crate::sph::WallId;
     use std::path::Path;
 
     fn small_dam_break(extra: &[&str]) -> Flume {
@@ -957,6 +958,69 @@ mod tests {
             }
         }
         assert!(inside > 0 && outside > 0);
+    }
+
+    #[test]
+    fn water_rests_on_a_beach() {
+        let text = r#"
+            [run]
+            end_time_s = 0.3
+            [sph]
+            dx_m = 0.01
+            [tank]
+            length_m = 1.0
+            height_m = 0.3
+            [beach]
+            x_toe_m = 0.4
+            one_in = 5
+            [[fluid]]
+            width_m = 1.0
+            height_m = 0.1
+            [[probes]]
+            name = "runup"
+            kind = "runup"
+        "#;
+        let s = Scene::from_text(Path::new("beach.toml"), text, &[]).unwrap();
+        let beach = s.geometry.tank.beach.unwrap();
+        let mut f = s.flume();
+        let ps = &f.ps;
+        let n_beach = (0..ps.n_boundary)
+            .filter(|&i| ps.boundary_wall[i] == WallId::Beach)
+            .count();
+        // Three lines along a slope of length √(0.6² + 0.12²) m, dx apart, behind the plane; near the toe the
+        // deeper lines give way to the bed's (y < 0).
+        let along = (0.6f64.powi(2) + 0.12f64.powi(2)).sqrt() / 0.01;
+        assert!(
+            n_beach as f64 > 2.5 * along && n_beach as f64 <= 3.0 * along + 3.0,
+            "{n_beach} beach particles"
+        );
+        for i in (0..ps.n_boundary).filter(|&i| ps.boundary_wall[i] == WallId::Beach) {
+            let d = beach.height_above(ps.x[i], ps.y[i]);
+            assert!(
+                d < 0.0 && d > -3.0 * 0.01,
+                "beach particle {d} m from the plane"
+            );
+            assert!(ps.y[i] >= 0.0);
+        }
+        for i in ps.n_boundary..ps.len() {
+            if ps.x[i] >= beach.x_toe_m {
+                assert!(
+                    beach.height_above(ps.x[i], ps.y[i]) >= 0.5 * 0.01 - 1e-12,
+                    "fluid inside the beach"
+                );
+            }
+        }
+        // The shoreline is at rest on the still level: run-up 0 within dx, and stays so.
+        let r0 = f.observe(&s.probes).values[0];
+        assert!(r0.abs() <= 0.01, "run-up at rest {r0}");
+        f.advance_to(0.3).unwrap();
+        let r1 = f.observe(&s.probes).values[0];
+        assert!(r1.abs() <= 0.01, "run-up after 0.3 s {r1}");
+        assert!(
+            f.max_speed < 0.1,
+            "still water moving at {} m/s",
+            f.max_speed
+        );
     }
 
     #[test]

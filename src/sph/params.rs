@@ -82,6 +82,23 @@ pub struct Tank {
     pub right_wall: bool,
     /// A piston wavemaker, if any.
     pub paddle: Option<PaddleGeom>,
+    /// A plane beach, if any.
+    pub beach: Option<Beach>,
+}
+
+/// A plane beach rising from the bed at `x_toe_m` to the tank's far end, at slope tan β = `tan_beta`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Beach {
+    pub x_toe_m: f64,
+    pub tan_beta: f64,
+}
+
+impl Beach {
+    /// Signed distance (m) of a point above the beach's plane (positive on the water side).
+    pub fn height_above(&self, x: f64, y: f64) -> f64 {
+        let cos = 1.0 / (1.0 + self.tan_beta * self.tan_beta).sqrt();
+        (y - (x - self.x_toe_m) * self.tan_beta) * cos
+    }
 }
 
 /// A vertical piston of paddle particles whose face rests at `x_rest_m`; fluid lies to its right.
@@ -160,6 +177,8 @@ pub enum WallId {
     Right,
     /// The wavemaker's particles.
     Paddle,
+    /// The plane beach.
+    Beach,
 }
 
 impl WallId {
@@ -170,6 +189,8 @@ impl WallId {
             WallId::Bed => [0.0, -1.0],
             WallId::Right => [1.0, 0.0],
             WallId::Paddle => [-1.0, 0.0],
+            // Normal force on the beach is reported along −y (its weight-bearing component).
+            WallId::Beach => [0.0, -1.0],
         }
     }
     pub fn name(self) -> &'static str {
@@ -178,6 +199,7 @@ impl WallId {
             WallId::Bed => "bed",
             WallId::Right => "right",
             WallId::Paddle => "paddle",
+            WallId::Beach => "beach",
         }
     }
 }

@@ -5,7 +5,7 @@
 //! parents are plain indices; fluid is re-sorted by cell for locality, carrying `id` along.
 
 use super::methods::BoundaryMethod;
-use super::params::{FluidBlock, Geometry, Params, WallId};
+use super::params::{Beach, FluidBlock, Geometry, Params, WallId};
 
 /// What a particle is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -93,6 +93,27 @@ impl Particles {
                     ));
                 }
             }
+            if let Some(beach) = &tank.beach {
+                // Lines parallel to the beach's plane, (k + ½) dx behind it, from the toe to the tank's end;
+                // points under the bed's own lines (y < 0) are left to the bed.
+                let norm = (1.0 + beach.tan_beta * beach.tan_beta).sqrt();
+                let (cos, sin) = (1.0 / norm, beach.tan_beta / norm);
+                let mut i = 0;
+                loop {
+                    let s_along = (i as f64 + 0.5) * dx;
+                    let (x, y) = (
+                        beach.x_toe_m + s_along * cos + off * sin,
+                        s_along * sin - off * cos,
+                    );
+                    if x > tank.length_m || y > tank.height_m {
+                        break;
+                    }
+                    if y >= 0.0 {
+                        b.push((x, y, WallId::Beach, k));
+                    }
+                    i += 1;
+                }
+            }
             // Corners belong to the bed; their line is the larger of the two offsets.
             for k2 in 0..layers {
                 let layer = k.max(k2);
@@ -145,7 +166,7 @@ impl Particles {
 
         let g = (params.gravity_m_s2[0].powi(2) + params.gravity_m_s2[1].powi(2)).sqrt();
         for block in &geometry.fluid {
-            ps.fill_block(block, dx, params, g);
+            ps.fill_block(block, dx, params, g, tank.beach.as_ref());
         }
         ps.init_boundary_hydrostatic(params);
         ps
@@ -161,7 +182,15 @@ impl Particles {
         self.p.push(0.0);
     }
 
-    fn fill_block(&mut self, block: &FluidBlock, dx: f64, params: &Params, g: f64) {
+    /// Fill a block on the lattice, leaving out what lies within dx/2 of a beach or below it.
+    fn fill_block(
+        &mut self,
+        block: &FluidBlock,
+        dx: f64,
+        params: &Params,
+        g: f64,
+        beach: Option<&Beach>,
+    ) {
         let nx = (block.width_m / dx).round().max(1.0) as usize;
         let ny = (block.height_m / dx).round().max(1.0) as usize;
         let top = block.y_m + ny as f64 * dx;
@@ -170,6 +199,9 @@ impl Particles {
             let p = params.rho0_kg_m3 * g * (top - y);
             for i in 0..nx {
                 let x = block.x_m + (i as f64 + 0.5) * dx;
+                if beach.is_some_and(|b| x >= b.x_toe_m && b.height_above(x, y) < 0.5 * dx) {
+                    continue;
+                }
                 self.push(x, y);
                 let k = self.len() - 1;
                 self.rho[k] = params.density_at(p);

@@ -28,6 +28,9 @@ pub enum ProbeKind {
     /// Force of the fluid on the paddle (N per metre of width), positive pushing it back: the wall force of its
     /// particles.
     PaddleForce,
+    /// Run-up (m): the height above the still level of the highest fluid particle within 2h of the beach (or of
+    /// the right wall without a beach), plus dx/2 so that it is the water's edge.
+    Runup,
 }
 
 /// A named probe.
@@ -45,7 +48,7 @@ impl Probe {
             ProbeKind::Pressure { x_m, y_m } => (Some(x_m), Some(y_m)),
             ProbeKind::SurgeFront => (None, Some(0.0)),
             ProbeKind::ColumnHeight => (Some(0.0), None),
-            ProbeKind::WallForce { .. } | ProbeKind::PaddleForce => (None, None),
+            ProbeKind::WallForce { .. } | ProbeKind::PaddleForce | ProbeKind::Runup => (None, None),
             ProbeKind::SurfaceElevation { x_m } => (Some(x_m), None),
         }
     }
@@ -57,6 +60,7 @@ impl Probe {
             ProbeKind::WallForce { .. } => "wall_force",
             ProbeKind::SurfaceElevation { .. } => "surface_elevation",
             ProbeKind::PaddleForce => "paddle_force",
+            ProbeKind::Runup => "runup",
         }
     }
 }
@@ -95,6 +99,18 @@ impl Flume {
             ProbeKind::Pressure { x_m, y_m } => self.pressure_at(x_m, y_m),
             ProbeKind::WallForce { wall } => self.wall_force(wall),
             ProbeKind::PaddleForce => self.wall_force(WallId::Paddle),
+            ProbeKind::Runup => {
+                let tank = &self.geometry().tank;
+                let near = |i: usize| match &tank.beach {
+                    Some(b) => ps.x[i] >= b.x_toe_m && b.height_above(ps.x[i], ps.y[i]) < band,
+                    None => ps.x[i] > tank.length_m - band,
+                };
+                let top = (ps.n_boundary..ps.len())
+                    .filter(|&i| near(i))
+                    .map(|i| ps.y[i] + 0.5 * dx)
+                    .fold(f64::NAN, f64::max);
+                top - self.geometry().still_level_m()
+            }
             ProbeKind::SurfaceElevation { x_m } => {
                 self.surface_at(x_m) - self.geometry().still_level_m()
             }
