@@ -692,6 +692,16 @@ mod tests {
     use crate::sph::WallId;
     use std::path::Path;
 
+    /// A 1 m × 0.3 m tank at dx = 0.01 m with water `depth` deep from `x0` to the end, plus `extra` TOML.
+    fn tank_scene(x0: f64, depth: f64, extra: &str) -> Scene {
+        let text = format!(
+            "[run]\nend_time_s = 0.3\n[sph]\ndx_m = 0.01\n[tank]\nlength_m = 1.0\nheight_m = 0.3\n\
+             [[fluid]]\nx_m = {x0}\nwidth_m = {}\nheight_m = {depth}\n{extra}",
+            1.0 - x0
+        );
+        Scene::from_text(Path::new("tank.toml"), &text, &[]).unwrap_or_else(|e| panic!("{e}"))
+    }
+
     fn small_dam_break(extra: &[&str]) -> Flume {
         let text = r#"
             [run]
@@ -807,26 +817,12 @@ mod tests {
 
     #[test]
     fn paddle_particles_follow_their_drive_exactly() {
-        let text = r#"
-            [run]
-            end_time_s = 0.1
-            [sph]
-            dx_m = 0.01
-            [tank]
-            length_m = 1.0
-            height_m = 0.3
-            [paddle]
-            x_rest_m = 0.1
-            motion = { method = "regular_biesel", wave_height_m = 0.02, period_s = 0.8, ramp_s = 0.05 }
-            [[fluid]]
-            x_m = 0.1
-            width_m = 0.9
-            height_m = 0.15
-            [[probes]]
-            name = "f"
-            kind = "paddle_force"
-        "#;
-        let s = Scene::from_text(Path::new("p.toml"), text, &[]).unwrap();
+        let s = tank_scene(
+            0.1,
+            0.15,
+            "[paddle]\nx_rest_m = 0.1\nmotion = { method = \"regular_biesel\", wave_height_m = 0.02, period_s = 0.8, ramp_s = 0.05 }\n\
+             [[probes]]\nname = \"f\"\nkind = \"paddle_force\"\n",
+        );
         let mut f = s.flume();
         // At rest the water pushes on the paddle with its hydrostatic thrust ρ g d² / 2, within 5 %.
         let thrust = 1000.0 * 9.81 * 0.15f64.powi(2) / 2.0;
@@ -859,22 +855,7 @@ mod tests {
 
     #[test]
     fn external_commands_drive_the_paddle_and_bad_ones_are_counted() {
-        let text = r#"
-            [run]
-            end_time_s = 0.1
-            [sph]
-            dx_m = 0.01
-            [tank]
-            length_m = 1.0
-            height_m = 0.3
-            [paddle]
-            x_rest_m = 0.1
-            [[fluid]]
-            x_m = 0.1
-            width_m = 0.9
-            height_m = 0.15
-        "#;
-        let s = Scene::from_text(Path::new("c.toml"), text, &[]).unwrap();
+        let s = tank_scene(0.1, 0.15, "[paddle]\nx_rest_m = 0.1\n");
         let mut f = s.flume();
         let limits = CommandLimits {
             max_travel_m: 0.05,
@@ -918,22 +899,12 @@ mod tests {
 
     #[test]
     fn sponge_damps_velocities_by_its_documented_law_and_nowhere_else() {
-        let base = r#"
-            [run]
-            end_time_s = 0.1
-            [sph]
-            dx_m = 0.01
-            [tank]
-            length_m = 1.0
-            height_m = 0.3
-            [[fluid]]
-            width_m = 1.0
-            height_m = 0.1
-        "#;
-        let plain = Scene::from_text(Path::new("a.toml"), base, &[]).unwrap();
-        let with =
-            base.to_string() + "[sponge]\nx_start_m = 0.5\nx_end_m = 0.9\nstrength_per_s = 50\n";
-        let damped = Scene::from_text(Path::new("b.toml"), &with, &[]).unwrap();
+        let plain = tank_scene(0.0, 0.1, "");
+        let damped = tank_scene(
+            0.0,
+            0.1,
+            "[sponge]\nx_start_m = 0.5\nx_end_m = 0.9\nstrength_per_s = 50\n",
+        );
         let sp = damped.geometry.sponge.unwrap();
         let (mut a, mut b) = (plain.flume(), damped.flume());
         for f in [&mut a, &mut b] {
@@ -962,25 +933,11 @@ mod tests {
 
     #[test]
     fn water_rests_on_a_beach() {
-        let text = r#"
-            [run]
-            end_time_s = 0.3
-            [sph]
-            dx_m = 0.01
-            [tank]
-            length_m = 1.0
-            height_m = 0.3
-            [beach]
-            x_toe_m = 0.4
-            one_in = 5
-            [[fluid]]
-            width_m = 1.0
-            height_m = 0.1
-            [[probes]]
-            name = "runup"
-            kind = "runup"
-        "#;
-        let s = Scene::from_text(Path::new("beach.toml"), text, &[]).unwrap();
+        let s = tank_scene(
+            0.0,
+            0.1,
+            "[beach]\nx_toe_m = 0.4\none_in = 5\n[[probes]]\nname = \"runup\"\nkind = \"runup\"\n",
+        );
         let beach = s.geometry.tank.beach.unwrap();
         let mut f = s.flume();
         let ps = &f.ps;

@@ -33,24 +33,25 @@ def test_scene_as_json_is_accepted_by_the_binary(path, tmp_path):
     assert "valid" in r.stdout
 
 
-def test_schema_and_binary_both_reject_an_unknown_field(tmp_path):
-    scene = tomllib.loads(SCENES[0].read_text())
-    scene["sph"] = dict(scene.get("sph", {}), bogus_field=1)
+def check_rejected(scene, tmp_path):
+    """The schema and `sphflume check` both reject `scene`; returns the binary's stderr."""
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate(scene, SCHEMA)
     j = tmp_path / "bad.json"
     j.write_text(json.dumps(scene))
     r = subprocess.run([BIN, "check", str(j)], capture_output=True, text=True, timeout=60)
-    assert r.returncode == 2
-    assert "bad.json" in r.stderr and "bogus_field" in r.stderr
+    assert r.returncode == 2, r.stdout
+    assert "bad.json" in r.stderr
+    return r.stderr
+
+
+def test_schema_and_binary_both_reject_an_unknown_field(tmp_path):
+    scene = tomllib.loads(SCENES[0].read_text())
+    scene["sph"] = dict(scene.get("sph", {}), bogus_field=1)
+    assert "bogus_field" in check_rejected(scene, tmp_path)
 
 
 def test_schema_and_binary_both_reject_a_wrong_type(tmp_path):
     scene = tomllib.loads(SCENES[0].read_text())
     scene["run"]["end_time_s"] = "soon"
-    with pytest.raises(jsonschema.ValidationError):
-        jsonschema.validate(scene, SCHEMA)
-    j = tmp_path / "bad.json"
-    j.write_text(json.dumps(scene))
-    r = subprocess.run([BIN, "check", str(j)], capture_output=True, text=True, timeout=60)
-    assert r.returncode == 2
+    assert "end_time_s" in check_rejected(scene, tmp_path)
