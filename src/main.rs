@@ -1,6 +1,14 @@
 //! The `sphflume` command line.
 
 use clap::{Parser, Subcommand};
+
+/// `println!` that ignores a closed stdout (e.g. `sphflume check … | head -1`) instead of panicking.
+macro_rules! outln {
+    ($($t:tt)*) => {{
+        use std::io::Write;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
 use sphflume::scene::Scene;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -132,7 +140,7 @@ fn main() -> ExitCode {
             let progress = !quiet && std::io::IsTerminal::is_terminal(&std::io::stderr());
             match pool.install(|| sphflume::run::run_scene(&scene, &out, progress)) {
                 Ok(s) => {
-                    println!(
+                    outln!(
                         "{}: {} particles ({} fluid), {} steps to t = {} s in {:.2} s on {} threads ({:.3e} particle-steps/s)",
                         scene.source.display(),
                         s.particles,
@@ -143,8 +151,8 @@ fn main() -> ExitCode {
                         s.threads,
                         s.particle_steps_per_s
                     );
-                    println!("results: {}", out.join("series.csv").display());
-                    println!("summary: {}", out.join("summary.json").display());
+                    outln!("results: {}", out.join("series.csv").display());
+                    outln!("summary: {}", out.join("summary.json").display());
                     ExitCode::SUCCESS
                 }
                 Err(e) => {
@@ -160,22 +168,28 @@ fn main() -> ExitCode {
         Command::Check { scene, set } => match Scene::load(&scene, &set) {
             Ok(s) => {
                 let p = &s.params;
-                println!("{}: valid", s.source.display());
-                println!(
+                outln!("{}: valid", s.source.display());
+                outln!(
                     "  dx = {} m, h = {} m, kernel {:?}, c0 = {:.4} m/s",
-                    p.dx_m, p.h_m, p.kernel, p.c0_m_s
+                    p.dx_m,
+                    p.h_m,
+                    p.kernel,
+                    p.c0_m_s
                 );
-                println!("  boundary {:?}", p.boundary);
-                println!(
+                outln!("  boundary {:?}", p.boundary);
+                outln!(
                     "  density diffusion {:?}, free surface {:?}",
-                    p.density_diffusion, p.free_surface
+                    p.density_diffusion,
+                    p.free_surface
                 );
-                println!(
+                outln!(
                     "  time step {:?}, end {} s, output every {} s",
-                    p.time_step, s.end_time_s, s.output_interval_s
+                    p.time_step,
+                    s.end_time_s,
+                    s.output_interval_s
                 );
                 for pr in &s.probes {
-                    println!("  probe {}: {:?}", pr.name, pr.kind);
+                    outln!("  probe {}: {:?}", pr.name, pr.kind);
                 }
                 ExitCode::SUCCESS
             }
@@ -185,7 +199,10 @@ fn main() -> ExitCode {
             }
         },
         Command::Schema => {
-            print!("{}", sphflume::scene::schema_json());
+            {
+                use std::io::Write;
+                let _ = write!(std::io::stdout(), "{}", sphflume::scene::schema_json());
+            }
             ExitCode::SUCCESS
         }
         Command::Bench(BenchCommand::Sph {
@@ -204,16 +221,20 @@ fn main() -> ExitCode {
                 }
             };
             if !json {
-                println!(
+                outln!(
                     "{:>9} {:>8} {:>7} {:>10} {:>14}  stage ms/step",
-                    "particles", "fluid", "threads", "steps", "Mparticle-st/s"
+                    "particles",
+                    "fluid",
+                    "threads",
+                    "steps",
+                    "Mparticle-st/s"
                 );
             }
             for &n in &particles {
                 for &t in &threads {
                     match sphflume::bench::bench_sph(&scene, n, t, warmup, steps) {
                         Ok(row) if json => {
-                            println!("{}", serde_json::to_string(&row).expect("serialises"))
+                            outln!("{}", serde_json::to_string(&row).expect("serialises"))
                         }
                         Ok(row) => {
                             let stages: Vec<String> = row
@@ -221,7 +242,7 @@ fn main() -> ExitCode {
                                 .iter()
                                 .map(|(k, v)| format!("{k} {:.3}", v * 1e3))
                                 .collect();
-                            println!(
+                            outln!(
                                 "{:>9} {:>8} {:>7} {:>10} {:>14.3}  {}",
                                 row.particles,
                                 row.fluid_particles,
@@ -249,8 +270,8 @@ fn main() -> ExitCode {
         }) => match sphflume::nnps_bench::measure(&method, &layout, n, repeats) {
             Ok(r) => {
                 match json {
-                    true => println!("{}", serde_json::to_string(&r).expect("serialises")),
-                    false => println!("{}", r.line()),
+                    true => outln!("{}", serde_json::to_string(&r).expect("serialises")),
+                    false => outln!("{}", r.line()),
                 }
                 ExitCode::SUCCESS
             }

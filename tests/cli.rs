@@ -265,3 +265,22 @@ fn help_explains_the_commands() {
     assert!(o.status.success());
     assert!(String::from_utf8_lossy(&o.stdout).contains("valid"));
 }
+
+#[test]
+fn a_closed_stdout_is_not_a_panic() {
+    // `sphflume schema | head -1`: the reader goes away before the writer is done.
+    let mut child = bin()
+        .arg("schema")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
