@@ -129,20 +129,8 @@ impl Tree {
             let node = &self.nodes[stack[top] as usize];
             // Box distance with the same operand order as the pair test: monotone rounding makes it a lower
             // bound of every contained point's computed distance.
-            let dx = if xi < node.x0 {
-                node.x0 - xi
-            } else if xi > node.x1 {
-                xi - node.x1
-            } else {
-                0.0
-            };
-            let dy = if yi < node.y0 {
-                node.y0 - yi
-            } else if yi > node.y1 {
-                yi - node.y1
-            } else {
-                0.0
-            };
+            let dx = gap(xi, node.x0, node.x1);
+            let dy = gap(yi, node.y0, node.y1);
             if dx * dx + dy * dy > r2 {
                 continue;
             }
@@ -176,5 +164,17 @@ impl NeighbourSearch for Tree {
         fill_rows(points.len(), out, 256, |i, row| {
             this.query(points, r2, i, row)
         });
+    }
+}
+
+/// Distance from `v` to the interval [lo, hi] (0 inside), in the pair test's operand order.
+#[inline(always)]
+fn gap(v: f64, lo: f64, hi: f64) -> f64 {
+    if v < lo {
+        lo - v
+    } else if v > hi {
+        v - hi
+    } else {
+        0.0
     }
 }
