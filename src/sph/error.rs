@@ -25,16 +25,6 @@ pub enum Stage {
 }
 
 impl Stage {
-    pub const ALL: [Stage; 8] = [
-        Stage::Neighbours,
-        Stage::Forces,
-        Stage::Predict,
-        Stage::Pressure,
-        Stage::ForcesHalf,
-        Stage::Correct,
-        Stage::Sponge,
-        Stage::Check,
-    ];
     pub fn name(self) -> &'static str {
         match self {
             Stage::Neighbours => "neighbours",

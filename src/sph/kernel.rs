@@ -77,18 +77,8 @@ impl Kernel {
         }
     }
 
-    /// F(r) = (dW/dr)/r (1/m⁴) given r and 1/r, without branches (the pair loop's form): zero at and beyond
-    /// the support. The cubic spline is written as `σ((2−q)₊³/4 − (1−q)₊³)`, which is the piecewise form.
-    #[inline(always)]
-    pub fn f_branchless(&self, r: f64, inv_r: f64) -> f64 {
-        match self.kind {
-            // (dW/dq)/q with dW/dq = σ(3 t1² − 0.75 t2²); 1/q = h/r.
-            KernelKind::CubicSpline => self.f_cubic(r, inv_r),
-            KernelKind::WendlandC2 => self.f_wendland(r),
-        }
-    }
-
-    /// [`Kernel::f_branchless`] for the cubic spline whatever `kind` says (the pair loop picks once).
+    /// F(r) = (dW/dr)/r (1/m⁴) of the cubic spline, given r and 1/r, without branches (the pair loop's form,
+    /// whatever `kind` says: the loop picks once), from `W = σ((2−q)₊³/4 − (1−q)₊³)`; zero at and beyond 2h.
     #[inline(always)]
     pub fn f_cubic(&self, r: f64, inv_r: f64) -> f64 {
         let q = r * self.inv_h;
@@ -97,7 +87,7 @@ impl Kernel {
         self.sigma * self.inv_h * self.inv_h * (3.0 * t1 * t1 - 0.75 * t2 * t2) * (self.h * inv_r)
     }
 
-    /// [`Kernel::f_branchless`] for Wendland C2 whatever `kind` says.
+    /// F(r) of Wendland C2, without branches, whatever `kind` says.
     #[inline(always)]
     pub fn f_wendland(&self, r: f64) -> f64 {
         let t = (1.0 - 0.5 * r * self.inv_h).max(0.0);
@@ -136,6 +126,14 @@ impl Kernel {
 mod tests {
     use super::*;
 
+    /// The pair loop's branch-free F for the kernel's kind.
+    fn f_branchless(k: &Kernel, r: f64, inv_r: f64) -> f64 {
+        match k.kind() {
+            KernelKind::CubicSpline => k.f_cubic(r, inv_r),
+            KernelKind::WendlandC2 => k.f_wendland(r),
+        }
+    }
+
     /// ∫ W dA = 1, by a fine midpoint rule in polar coordinates.
     fn integral(k: &Kernel) -> f64 {
         let n = 20000;
@@ -168,12 +166,18 @@ mod tests {
                     (dwdr - f).abs() <= 1e-5 * k.w(0.0) / k.h(),
                     "{kind:?} r={r}: {dwdr} vs {f}"
                 );
+                // The pair loop's branch-free form is the same function.
+                let fb = f_branchless(&k, r, 1.0 / r) * r;
+                assert!(
+                    (fb - f).abs() <= 1e-12 * k.w(0.0) / k.h(),
+                    "{kind:?} r={r}: {fb} vs {f}"
+                );
             }
             assert_eq!(k.w(k.support()), 0.0);
             assert_eq!(k.f(k.support()), 0.0);
-            assert_eq!(k.f_branchless(k.support(), 1.0 / k.support()), 0.0);
+            assert_eq!(f_branchless(&k, k.support(), 1.0 / k.support()), 0.0);
             assert_eq!(
-                k.f_branchless(1.5 * k.support(), 1.0 / (1.5 * k.support())),
+                f_branchless(&k, 1.5 * k.support(), 1.0 / (1.5 * k.support())),
                 0.0
             );
         }
