@@ -503,12 +503,14 @@ impl Flume {
     fn predict(&mut self, dt: f64) {
         let half = 0.5 * dt;
         let ps = &mut self.ps;
-        self.x0.copy_from_slice(&ps.x);
-        self.y0.copy_from_slice(&ps.y);
-        self.vx0.copy_from_slice(&ps.vx);
-        self.vy0.copy_from_slice(&ps.vy);
-        self.rho0.copy_from_slice(&ps.rho);
         let (nb, ne) = (ps.n_boundary, ps.n_evolving);
+        // Only what the corrector reads: fluid state, and the density of evolving boundary particles.
+        self.x0[nb..].copy_from_slice(&ps.x[nb..]);
+        self.y0[nb..].copy_from_slice(&ps.y[nb..]);
+        self.vx0[nb..].copy_from_slice(&ps.vx[nb..]);
+        self.vy0[nb..].copy_from_slice(&ps.vy[nb..]);
+        self.rho0[nb..].copy_from_slice(&ps.rho[nb..]);
+        self.rho0[..ne].copy_from_slice(&ps.rho[..ne]);
         let r = &self.rates;
         let fs = free_surface(self.params.free_surface, self.params.rho0_kg_m3);
         ps.x[nb..]
