@@ -9,9 +9,11 @@
 //! - `bus` (feature `bus`, on by default): the zenoh node;
 //! - [`run`]: driving a flume to an end time with outputs (CSV, summary) and progress, for the CLI;
 //! - [`sweep`]: speed against accuracy over resolutions and methods, with its chart;
+//! - [`accuracy`]: a target error instead of a spacing, chosen from a sweep;
 //! - [`stability`]: where methods fail, mapped;
 //! - [`bench`]: throughput measurements.
 
+pub mod accuracy;
 pub mod bench;
 #[cfg(feature = "bus")]
 pub mod bus;

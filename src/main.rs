@@ -50,6 +50,18 @@ enum Command {
         /// With --record: the particles as foxglove.PointCloud every this many seconds of simulated time.
         #[arg(long, value_name = "SECONDS")]
         record_particles: Option<f64>,
+        /// Pick the particle spacing for a target relative error instead of the scene's dx: the coarsest
+        /// resolution of --sweep whose error met it, carried over as particles per wave height H (wave scenes)
+        /// or per water-column height (dam breaks). E.g. --target-error 0.05 --sweep docs/sweep_dam_break/sweep.json.
+        #[arg(long, value_name = "ERROR", requires = "sweep")]
+        target_error: Option<f64>,
+        /// The `sweep.json` written by `sphflume sweep` for a case of the scene's kind.
+        #[arg(long, value_name = "SWEEP.json", requires = "target_error")]
+        sweep: Option<PathBuf>,
+        /// With --target-error: the method variant of the sweep whose points count (the scene's own methods
+        /// are the sweep's `defaults`).
+        #[arg(long, value_name = "NAME", default_value = "defaults")]
+        sweep_variant: String,
     },
     /// Serve a scene as a zenoh co-simulation node: subscribes sphflume/@v1/<id>/paddle/cmd, publishes gauges,
     /// wall/loads and status, answers ctl/step|pause|resume|reset|state. Ends on SIGINT or SIGTERM.
@@ -407,12 +419,38 @@ fn main() -> ExitCode {
             quiet,
             record,
             record_particles,
+            target_error,
+            sweep,
+            sweep_variant,
         } => {
-            let (scene, info) = match sphflume::record::load_scene(&scene, &set, None) {
-                Ok(s) => s,
-                Err(e) => {
+            let mut set = set;
+            let loaded = sphflume::record::load_scene(&scene, &set, None);
+            let (scene, info) = match (loaded, target_error.zip(sweep)) {
+                (Err(e), _) => {
                     eprintln!("error: {e}");
                     return ExitCode::from(2);
+                }
+                (Ok(s), None) => s,
+                (Ok((s, _)), Some((target, sweep))) => {
+                    let c = match sphflume::accuracy::choose(&sweep, &sweep_variant, target, &s) {
+                        Ok(c) => c,
+                        Err(e) => {
+                            eprintln!("error: {e}");
+                            return ExitCode::from(2);
+                        }
+                    };
+                    outln!(
+                        "--target-error {target}: {} gave error {:.4} at {:.3} particles per {} (dx = {} m); this scene: dx = {:.6} m",
+                        c.case, c.error, c.per_scale, c.scale, c.sweep_dx_m, c.dx_m
+                    );
+                    set.push(format!("sph.dx_m={:e}", c.dx_m));
+                    match sphflume::record::load_scene(&scene, &set, None) {
+                        Ok(s) => s,
+                        Err(e) => {
+                            eprintln!("error: {e}");
+                            return ExitCode::from(2);
+                        }
+                    }
                 }
             };
             let mut recorder = match record.as_deref().map(|p| {

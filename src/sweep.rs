@@ -157,6 +157,10 @@ pub struct Point {
     pub case: &'static str,
     pub variant: &'static str,
     pub dx_m: f64,
+    /// The length resolution is counted in ([`crate::accuracy::resolution_scale`]) and particles per it
+    /// (e.g. H/dx), so that `run --target-error` can carry a point to another scene.
+    pub scale: &'static str,
+    pub per_scale: f64,
     pub particles: usize,
     pub wall_s: f64,
     /// The case's error (relative); NaN when the run failed.
@@ -195,6 +199,7 @@ pub fn run_point(
     let scene =
         Scene::load(&path, &sets).map_err(|e| format!("{variant_name} at dx = {dx}: {e}"))?;
     let particles = crate::sph::Particles::layout(&scene.geometry, &scene.params).len();
+    let (scale, length) = crate::accuracy::resolution_scale(&scene);
     let t0 = Instant::now();
     let r = case.error(&scene, reference_dir);
     let wall_s = t0.elapsed().as_secs_f64();
@@ -207,6 +212,8 @@ pub fn run_point(
         case: case.name(),
         variant: v.name,
         dx_m: dx,
+        scale,
+        per_scale: length / dx,
         particles,
         wall_s,
         error,
@@ -232,13 +239,16 @@ pub fn mark_pareto(points: &mut [Point]) {
 
 /// `sweep.csv`: one row per point.
 pub fn csv(points: &[Point]) -> String {
-    let mut s = String::from("case,variant,dx_m,particles,wall_s,error,pareto,status\n");
+    let mut s =
+        String::from("case,variant,dx_m,scale,per_scale,particles,wall_s,error,pareto,status\n");
     for p in points {
         s += &format!(
-            "{},{},{},{},{:.3},{},{},\"{}\"\n",
+            "{},{},{},{},{},{},{:.3},{},{},\"{}\"\n",
             p.case,
             p.variant,
             p.dx_m,
+            p.scale,
+            p.per_scale,
             p.particles,
             p.wall_s,
             p.error,
@@ -375,6 +385,8 @@ mod tests {
             case: "dam-break",
             variant: "defaults",
             dx_m: 0.01,
+            scale: "water column height",
+            per_scale: 20.0,
             particles: 1,
             wall_s: w,
             error: e,

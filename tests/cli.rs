@@ -284,3 +284,58 @@ fn a_closed_stdout_is_not_a_panic() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// `--target-error` reads the committed dam-break sweep: 2 % is first met at 20 particles per column height
+/// (dx = 0.01 m, error 1.72 %), so the seed's 0.2 m column runs at dx = 0.01 m and a 0.4 m column at 0.02 m.
+#[test]
+fn target_error_picks_the_coarsest_spacing_of_the_sweep_that_meets_it() {
+    let sweep = root().join("docs/sweep_dam_break/sweep.json");
+    let sweep = sweep.to_str().unwrap();
+    let summary_dx = |out: &Path| -> f64 {
+        let s: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+        s["dx_m"].as_f64().unwrap()
+    };
+    let short = ["--set", "run.end_time_s=0.01", "--quiet"];
+    let out = tmp("target-error");
+    let o = run_scene(
+        &seed_scene(),
+        &out,
+        &[&short[..], &["--target-error", "0.02", "--sweep", sweep]].concat(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(summary_dx(&out), 0.01);
+    let o = run_scene(
+        &seed_scene(),
+        &out,
+        &[
+            &short[..],
+            &[
+                "--set",
+                "fluid.0.height_m=0.4",
+                "--set",
+                "fluid.0.width_m=0.2",
+                "--set",
+                "tank.height_m=0.6",
+            ],
+            &["--target-error", "0.02", "--sweep", sweep],
+        ]
+        .concat(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(summary_dx(&out), 0.02);
+    // Unmet: exit 2 with the best the sweep reached; a sweep is required.
+    let o = run_scene(
+        &seed_scene(),
+        &tmp("target-error-unmet"),
+        &[&short[..], &["--target-error", "0.001", "--sweep", sweep]].concat(),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no resolution of the sweep meets it"));
+    let o = run_scene(
+        &seed_scene(),
+        &tmp("target-error-nosweep"),
+        &["--target-error", "0.02"],
+    );
+    assert_eq!(o.status.code(), Some(2));
+}
