@@ -66,9 +66,28 @@ pub struct Summary {
     pub min_dt_s: f64,
     pub max_dt_s: f64,
     pub neighbour_rebuilds: u64,
+    /// Wall time per stage of the step (s), plus `probes`: evaluating the scene's probes at the output times.
     pub stage_seconds: BTreeMap<&'static str, f64>,
+    /// What the scene made the run compute, so that its cost can be read off.
+    pub work: Work,
     pub probes: Vec<ProbeInfo>,
     pub series: &'static str,
+}
+
+/// The parts of the model a run pays for; each is there only when the scene names it (or takes its default).
+#[derive(Debug, Serialize)]
+pub struct Work {
+    /// Mirror particles (walls of `mirror_particles`; none with `dynamic_boundary`).
+    pub mirror_particles: usize,
+    /// Whether the pair loop has viscosity terms (artificial α or laminar ν non-zero).
+    pub viscosity_terms: bool,
+    /// Whether the sponge stage runs.
+    pub sponge: bool,
+    /// Probes evaluated at each output time.
+    pub probes: usize,
+    /// Fluid particle-steps skipped ahead of the wave front (`sph.activity`), and their share of all.
+    pub held_particle_steps: u64,
+    pub held_fraction: f64,
 }
 
 /// Why a run did not finish.
@@ -177,7 +196,9 @@ pub fn run_scene_with(
             break;
         }
         sink.row(scene, &flume).map_err(RunError::Sink)?;
+        let t_probes = Instant::now();
         let obs = flume.observe(&scene.probes);
+        *clock.totals.entry("probes").or_default() += t_probes.elapsed();
         write!(csv, "{}", obs.t_s).map_err(io(&partial))?;
         for v in &obs.values {
             write!(csv, ",{v}").map_err(io(&partial))?;
@@ -205,8 +226,10 @@ pub fn run_scene_with(
         neighbour_rebuilds,
         min_dt_s,
         max_dt_s,
+        held_particle_steps,
         ..
     } = flume.stats();
+    let p = &scene.params;
     let summary = Summary {
         scene: scene.source.clone(),
         particles: ps.len(),
@@ -224,6 +247,15 @@ pub fn run_scene_with(
         max_dt_s,
         neighbour_rebuilds,
         stage_seconds: clock.seconds(),
+        work: Work {
+            mirror_particles: ps.n_boundary - ps.n_evolving,
+            viscosity_terms: p.artificial_viscosity_alpha != 0.0
+                || p.kinematic_viscosity_m2_s != 0.0,
+            sponge: scene.geometry.sponge.is_some(),
+            probes: scene.probes.len(),
+            held_particle_steps,
+            held_fraction: held_particle_steps as f64 / (ps.n_fluid() as f64 * steps.max(1) as f64),
+        },
         probes: scene
             .probes
             .iter()

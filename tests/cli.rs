@@ -339,3 +339,42 @@ fn target_error_picks_the_coarsest_spacing_of_the_sweep_that_meets_it() {
     );
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// A run pays only for what its scene names: the summary's `work` and `stage_seconds` show no sponge stage, no
+/// mirror particles, no viscosity terms and no probes unless the scene has them.
+#[test]
+fn a_run_costs_only_what_its_scene_names() {
+    let summary = |extra: &[&str]| -> serde_json::Value {
+        let out = tmp("work");
+        let mut args = vec!["--quiet", "--set", "run.end_time_s=0.02"];
+        args.extend_from_slice(extra);
+        let o = run_scene(&seed_scene(), &out, &args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap()
+    };
+    let bare = summary(&[
+        "--set",
+        "probes=[]",
+        "--set",
+        "sph.boundary={method=\"dynamic_boundary\",layers=3}",
+        "--set",
+        "sph.artificial_viscosity_alpha=0",
+        "--set",
+        "sph.kinematic_viscosity_m2_s=0",
+    ]);
+    let w = &bare["work"];
+    assert_eq!(w["mirror_particles"], 0);
+    assert_eq!(w["viscosity_terms"], false);
+    assert_eq!(w["sponge"], false);
+    assert_eq!(w["probes"], 0);
+    assert_eq!(w["held_particle_steps"], 0);
+    assert!(bare["stage_seconds"].get("sponge").is_none());
+    let named = summary(&["--set", "sponge={x_start_m=0.4,strength_per_s=5.0}"]);
+    let w = &named["work"];
+    assert!(w["mirror_particles"].as_u64().unwrap() > 0);
+    assert_eq!(w["viscosity_terms"], true);
+    assert_eq!(w["sponge"], true);
+    assert_eq!(w["probes"], 4);
+    assert!(named["stage_seconds"]["sponge"].as_f64().unwrap() > 0.0);
+    assert!(named["stage_seconds"]["probes"].as_f64().unwrap() > 0.0);
+}

@@ -5,7 +5,7 @@
 
 use crate::sph::paddle::PaddleType;
 use crate::sph::{
-    BoundaryMethod, DensityDiffusion, FluidBlock, FreeSurfaceRule, Geometry, Integrator,
+    Activity, BoundaryMethod, DensityDiffusion, FluidBlock, FreeSurfaceRule, Geometry, Integrator,
     KernelKind, Params, Probe, ProbeKind, Tank, TimeStepControl, WallId,
 };
 use crate::sph::{PaddleGeom, PaddleMotion};
@@ -96,6 +96,9 @@ pub struct SphSpec {
     pub density_bounds: [f64; 2],
     /// Verlet-list skin beyond 2h, as a multiple of h (dimensionless). Default 0.3.
     pub search_skin_over_h: f64,
+    /// Where the flume integrates: everywhere, or not in the still water ahead of the waves (needs a paddle).
+    /// Default everywhere.
+    pub activity: Activity,
 }
 
 impl Default for SphSpec {
@@ -119,6 +122,7 @@ impl Default for SphSpec {
             dt_min_s: None,
             density_bounds: [0.8, 1.2],
             search_skin_over_h: 0.3,
+            activity: Activity::default(),
         }
     }
 }
@@ -969,6 +973,36 @@ impl SceneFile {
             }
             _ => c0 * c0 / 100.0,
         };
+        let held_ahead = match s.activity {
+            Activity::Everywhere => None,
+            Activity::HeldAheadOfWaveFront {
+                celerity_m_s,
+                margin_m,
+            } => {
+                let Some(p) = &tank.paddle else {
+                    return Err(bad(
+                        "sph.activity",
+                        "held_ahead_of_wave_front counts from the paddle face, and the scene has no paddle"
+                            .into(),
+                    ));
+                };
+                let c = match celerity_m_s {
+                    Some(c) => pos("sph.activity.celerity_m_s", c)?,
+                    None => (2.0 * g * top).sqrt(),
+                };
+                let m = match margin_m {
+                    Some(m) => {
+                        non_negative(&bad, "sph.activity.margin_m", Some(m))?;
+                        m
+                    }
+                    None => top + 4.0 * h,
+                };
+                Some(crate::sph::methods::HeldAhead {
+                    x0_m: p.x_rest_m + m,
+                    celerity_m_s: c,
+                })
+            }
+        };
         let dt_min = match s.dt_min_s {
             Some(d) => pos("sph.dt_min_s", d)?,
             None => 1e-4 * h / c0,
@@ -992,6 +1026,7 @@ impl SceneFile {
             dt_min_s: dt_min,
             density_bounds: s.density_bounds,
             search_skin_over_h: s.search_skin_over_h,
+            held_ahead,
         };
 
         let end = pos("run.end_time_s", self.run.end_time_s)?;
@@ -1163,6 +1198,7 @@ mod tests {
             (m.clone(), vec!["sph.boundary={method=\"dynamic_boundary\",layers=1}"], "sph.boundary.layers"),
             (m.clone(), vec!["sph.free_surface={method=\"koshizuka1996\",beta=1.5}"], "sph.free_surface.beta"),
             (m.clone(), vec!["sph.dx_m=1e-6"], "sph.dx_m"),
+            (m.clone(), vec!["sph.activity={method=\"held_ahead_of_wave_front\"}"], "sph.activity"),
             (m.clone(), vec!["sph.density_bounds=[1.1, 1.2]"], "sph.density_bounds"),
             (m.clone() + "[[probes]]\nname = \"a\"\nkind = \"surge_front\"\n[[probes]]\nname = \"a\"\nkind = \"column_height\"\n", vec![], "probes[1].name"),
             (m.clone() + "[[probes]]\nname = \"p\"\nkind = \"pressure\"\nx_m = 9\ny_m = 0\n", vec![], "probes[0].x_m"),

@@ -36,6 +36,9 @@ pub struct FlumeStats {
     pub max_dt_s: f64,
     /// Paddle commands refused (each with its reason, returned to the caller).
     pub rejected_paddle_commands: u64,
+    /// Sum over steps of the fluid particles held at rest ahead of the wave front
+    /// ([`super::Activity::HeldAheadOfWaveFront`]): the particle-steps of work skipped.
+    pub held_particle_steps: u64,
 }
 
 /// A 2D WCSPH flume. See the crate docs for the contract. Cloning gives an independent flume in the same state
@@ -325,6 +328,7 @@ impl Flume {
         timed(obs, Stage::Pressure, || self.update_pressure());
         self.time_s = t_new;
         self.stats.steps += 1;
+        self.stats.held_particle_steps += stats.held as u64;
         self.stats.last_dt_s = dt;
         self.stats.min_dt_s = self.stats.min_dt_s.min(dt);
         self.stats.max_dt_s = self.stats.max_dt_s.max(dt);
@@ -515,8 +519,18 @@ impl Flume {
     /// Pack the current state and compute the rates from it.
     fn rates(&mut self) -> RateStats {
         pack(&self.ps, &mut self.packed);
+        let x_held = self.x_held();
         self.model
-            .rates(&self.ps, &self.packed, &self.nl, &mut self.rates)
+            .rates(&self.ps, &self.packed, &self.nl, x_held, &mut self.rates)
+    }
+
+    /// Beyond this abscissa (m) particles are held at rest this step: the wave front of
+    /// [`super::Activity::HeldAheadOfWaveFront`] at the step's start (it moves c dt ≪ its margin in a step).
+    fn x_held(&self) -> f64 {
+        match self.params.held_ahead {
+            None => f64::INFINITY,
+            Some(a) => a.x0_m + a.celerity_m_s * self.time_s,
+        }
     }
 
     fn predict(&mut self, dt: f64) {
@@ -872,6 +886,52 @@ mod tests {
         }
         // Pushing into the water raises the force.
         assert!(f.observe(&s.probes).values[0] > force);
+    }
+
+    #[test]
+    fn still_water_ahead_of_the_front_is_held_exactly_and_the_rest_runs() {
+        let paddle = "[paddle]\nx_rest_m = 0.1\nmotion = { method = \"regular_biesel\", wave_height_m = 0.02, period_s = 0.8, ramp_s = 0.05 }\n\
+             [[probes]]\nname = \"eta\"\nkind = \"surface_elevation\"\nx_m = 0.3\n";
+        let full = tank_scene(0.1, 0.15, paddle);
+        let held = tank_scene(
+            0.1,
+            0.15,
+            &format!("{paddle}[sph.activity]\nmethod = \"held_ahead_of_wave_front\"\ncelerity_m_s = 1.0\nmargin_m = 0.2\n"),
+        );
+        let (mut a, mut b) = (full.flume(), held.flume());
+        let start = b.clone();
+        let t = 0.3;
+        let (mut worst, mut peak) = (0.0f64, 0.0f64);
+        while b.time() < t {
+            let next = (b.time() + 0.01).min(t);
+            a.advance_to(next).unwrap();
+            b.advance_to(next).unwrap();
+            let (ea, eb) = (
+                a.observe(&full.probes).values[0],
+                b.observe(&held.probes).values[0],
+            );
+            worst = worst.max((ea - eb).abs());
+            peak = peak.max(ea.abs());
+        }
+        // The front, 0.3 m from the wall at t = 0 and 1 m/s fast, is at 0.6 m when the step to t began.
+        let front = 0.3 + 1.0 * (t - b.stats().last_dt_s);
+        let mut still = 0;
+        for i in b.ps.n_boundary..b.ps.len() {
+            let j = fluid_index_of_id(&start, b.ps.id[i]);
+            if start.ps.x[j] > front + 0.01 {
+                still += 1;
+                assert_eq!(
+                    (b.ps.x[i], b.ps.y[i], b.ps.vx[i], b.ps.vy[i], b.ps.rho[i]),
+                    (start.ps.x[j], start.ps.y[j], 0.0, 0.0, start.ps.rho[j])
+                );
+            }
+        }
+        assert!(still > 500, "{still} particles ahead of the front");
+        assert!(b.stats().held_particle_steps > 0 && a.stats().held_particle_steps == 0);
+        // Behind the front the water moves as in the full run: the gauge 0.2 m from the paddle agrees within
+        // 5 % of the wave height H = 0.02 m (measured: 0.49 mm, one step of the gauge's 0.5-fraction search).
+        println!("gauge 0.2 m from the paddle: largest difference {worst:.2e} m, largest |η| {peak:.2e} m");
+        assert!(peak > 2e-3 && worst < 0.05 * 0.02, "{worst} vs {peak}");
     }
 
     #[test]

@@ -175,3 +175,34 @@ pub enum Integrator {
     #[default]
     Symplectic,
 }
+
+/// Where the flume integrates. Still water ahead of the waves needs no work: the flow there is at rest until
+/// the first wave arrives (the paddle's evanescent near field decays within about one depth of it), and only
+/// the weak compressibility of WCSPH lets a disturbance run ahead at c0, which is numerical, not water.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema, Default)]
+#[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Activity {
+    /// Every particle gets its rates every step.
+    #[default]
+    Everywhere,
+    /// Particles (fluid and wall) further from the paddle face at rest than `margin_m + celerity_m_s · t` get no
+    /// rates and keep their initial state exactly: they are still neighbours, so the water behind them is
+    /// bounded as before. Once the front passes, the run is the full one. The front must outrun every wave:
+    /// the fastest long wave is √(g (d + H)) (Boussinesq), and √(2 g d) bounds it for any H < d.
+    HeldAheadOfWaveFront {
+        /// Front speed (m/s). Default √(2 g d), d the still water depth.
+        #[serde(default)]
+        celerity_m_s: Option<f64>,
+        /// Head start of the front at t = 0, from the paddle face at rest (m). Default d + 4h (the near field
+        /// of the paddle and the kernel support).
+        #[serde(default)]
+        margin_m: Option<f64>,
+    },
+}
+
+/// [`Activity::HeldAheadOfWaveFront`] resolved: particles with `x > x0_m + celerity_m_s · t` are held.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeldAhead {
+    pub x0_m: f64,
+    pub celerity_m_s: f64,
+}

@@ -36,6 +36,8 @@ pub struct Params {
     pub density_bounds: [f64; 2],
     /// Verlet skin added to the 2h search radius, as a multiple of h.
     pub search_skin_over_h: f64,
+    /// Still water ahead of the waves left untouched ([`Activity::HeldAheadOfWaveFront`]), or `None`.
+    pub held_ahead: Option<HeldAhead>,
 }
 
 impl Params {

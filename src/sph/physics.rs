@@ -69,6 +69,8 @@ pub struct RateStats {
     pub max_accel_sq: (f64, usize),
     /// Largest |h v_ab·r_ab / (r² + η²)| over fluid pairs (m/s) and the fluid particle's index.
     pub max_visc: (f64, usize),
+    /// Fluid particles held at rest ahead of the wave front (given no rates).
+    pub held: usize,
 }
 
 fn max_by_value(a: (f64, usize), b: (f64, usize)) -> (f64, usize) {
@@ -193,12 +195,20 @@ impl PairModel {
         n_boundary: usize,
     ) -> PairTerms {
         let k = self.kernel;
-        match self.kernel.kind() {
-            KernelKind::CubicSpline => {
-                row_sum(self, a, row, &state, n_boundary, &|r, ir| k.f_cubic(r, ir))
+        // A scene without viscosity (α = 0 and ν = 0) gets a pair loop without its terms.
+        let viscous = self.alpha != 0.0 || self.nu4 != 0.0;
+        match (self.kernel.kind(), viscous) {
+            (KernelKind::CubicSpline, true) => {
+                row_sum::<true, _, _>(self, a, row, &state, n_boundary, &|r, ir| k.f_cubic(r, ir))
             }
-            KernelKind::WendlandC2 => {
-                row_sum(self, a, row, &state, n_boundary, &|r, _| k.f_wendland(r))
+            (KernelKind::CubicSpline, false) => {
+                row_sum::<false, _, _>(self, a, row, &state, n_boundary, &|r, ir| k.f_cubic(r, ir))
+            }
+            (KernelKind::WendlandC2, true) => {
+                row_sum::<true, _, _>(self, a, row, &state, n_boundary, &|r, _| k.f_wendland(r))
+            }
+            (KernelKind::WendlandC2, false) => {
+                row_sum::<false, _, _>(self, a, row, &state, n_boundary, &|r, _| k.f_wendland(r))
             }
         }
     }
@@ -225,27 +235,33 @@ impl PairModel {
         self.mass * f * ((a.vx - b.vx) * dx + (a.vy - b.vy) * dy)
     }
 
-    /// Rates of every fluid and evolving boundary particle. Mirror slots are left at zero.
+    /// Rates of every fluid and evolving boundary particle with `x ≤ x_held` (f64::INFINITY: all); those beyond
+    /// get zero rates, gravity included, so that they stay exactly as they are. Mirror slots are left at zero.
     pub fn rates(
         &self,
         ps: &Particles,
         st: &[PairState],
         nl: &NeighbourList,
+        x_held: f64,
         out: &mut Rates,
     ) -> RateStats {
         let nb = ps.n_boundary;
         let ne = ps.n_evolving;
         let (g0, g1) = (self.gravity[0], self.gravity[1]);
-        let init = || ((f64::MIN, usize::MAX), (f64::MIN, usize::MAX));
-        let (acc, visc) = out.ax[nb..]
+        let init = || ((f64::MIN, usize::MAX), (f64::MIN, usize::MAX), 0usize);
+        let (acc, visc, held) = out.ax[nb..]
             .par_iter_mut()
             .zip(out.ay[nb..].par_iter_mut())
             .zip(out.drho[nb..].par_iter_mut())
             .enumerate()
             .with_min_len(256)
-            .fold(init, |(acc, visc), (k, ((ax, ay), drho))| {
+            .fold(init, |(acc, visc, held), (k, ((ax, ay), drho))| {
                 let a = nb + k;
                 let sa = &st[a];
+                if sa.x > x_held {
+                    (*ax, *ay, *drho) = (0.0, 0.0, 0.0);
+                    return (acc, visc, held + 1);
+                }
                 let s = self.fluid_row(sa, nl.row(a), st, nb);
                 *ax = s.ax + g0;
                 *ay = s.ay + g1;
@@ -253,10 +269,11 @@ impl PairModel {
                 (
                     max_by_value(acc, (*ax * *ax + *ay * *ay, a)),
                     max_by_value(visc, (s.visc, a)),
+                    held,
                 )
             })
             .reduce(init, |x, y| {
-                (max_by_value(x.0, y.0), max_by_value(x.1, y.1))
+                (max_by_value(x.0, y.0), max_by_value(x.1, y.1), x.2 + y.2)
             });
         let ne = if self.boundary_continuity { ne } else { 0 };
         out.drho[..ne]
@@ -265,6 +282,10 @@ impl PairModel {
             .with_min_len(256)
             .for_each(|(a, d)| {
                 let sa = &st[a];
+                if sa.x > x_held {
+                    *d = 0.0;
+                    return;
+                }
                 *d = nl
                     .row(a)
                     .iter()
@@ -274,6 +295,7 @@ impl PairModel {
         RateStats {
             max_accel_sq: acc,
             max_visc: visc,
+            held,
         }
     }
 }
@@ -288,7 +310,7 @@ pub const LANES: usize = 8;
 // Index loops over lanes on purpose: that is the shape the vectoriser needs.
 #[allow(clippy::needless_range_loop)]
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+avx"))]
-fn row_sum<'s, S: Fn(usize) -> &'s PairState, K: Fn(f64, f64) -> f64>(
+fn row_sum<'s, const VISCOUS: bool, S: Fn(usize) -> &'s PairState, K: Fn(f64, f64) -> f64>(
     m: &PairModel,
     a: &PairState,
     row: &[u32],
@@ -346,9 +368,8 @@ fn row_sum<'s, S: Fn(usize) -> &'s PairState, K: Fn(f64, f64) -> f64>(
             let d = a.rho - b[4][l] - hydro * (m.gravity[0] * dx + m.gravity[1] * dy);
             let drho = mf * vdotr + b[7][l] * m.diffusion * d * r2 * inv * mf * b[6][l];
             // Pressure and Monaghan's Π (approaching pairs only: min(μ, 0)), Lo & Shao laminar viscosity.
+            // (μ also sets the viscous time-step limit, so it stays without viscosity.)
             let mu = m.h * vdotr * inv;
-            let pij = a.p_over_rho2 + b[5][l] - m.alpha * m.c0 * mu.min(0.0) * 2.0 * inv_rho_sum;
-            let lam = mf * m.nu4 * r2 * inv * inv_rho_sum;
             // Monaghan (1994) repulsion from the seed's wall particles inside r0. 1/r is capped at 100/r0 so
             // that padding lanes (r = 0) stay finite; a real pair never comes that close.
             let inv_r_rep = inv_r.min(100.0 / m.r0);
@@ -358,8 +379,17 @@ fn row_sum<'s, S: Fn(usize) -> &'s PairState, K: Fn(f64, f64) -> f64>(
             let near = if r2 < r0_sq { b[8][l] } else { 0.0 };
             let fr = near * m.repulsion * (q4 * q4 * q4 - q4) * inv_r2_rep;
             acc[0][l] += drho;
-            acc[1][l] += (fr - mf * pij) * dx + lam * dvx;
-            acc[2][l] += (fr - mf * pij) * dy + lam * dvy;
+            if VISCOUS {
+                let pij =
+                    a.p_over_rho2 + b[5][l] - m.alpha * m.c0 * mu.min(0.0) * 2.0 * inv_rho_sum;
+                let lam = mf * m.nu4 * r2 * inv * inv_rho_sum;
+                acc[1][l] += (fr - mf * pij) * dx + lam * dvx;
+                acc[2][l] += (fr - mf * pij) * dy + lam * dvy;
+            } else {
+                let pij = a.p_over_rho2 + b[5][l];
+                acc[1][l] += (fr - mf * pij) * dx;
+                acc[2][l] += (fr - mf * pij) * dy;
+            }
             // Only pairs within the support count towards the viscous time-step limit.
             acc[3][l] = acc[3][l].max(if r2 < m.support_sq { mu.abs() } else { 0.0 });
         }
