@@ -172,8 +172,10 @@ enum Command {
         reference: PathBuf,
     },
     /// Where methods fail: vary one setting at a time (fixed time step, sound speed, free-surface β, wall
-    /// repulsion) on the seed's dam break at dx = 0.01 m; classify each run as stable, degraded (front error over
-    /// 10 %) or blew up (with the core's typed error); write OUT (SVG) and the same cells as JSON beside it.
+    /// repulsion on the seed's dam break at dx = 0.01 m; the irregular paddle signal blended or not; still water
+    /// run long with either kernel); classify each run as stable, degraded (front error over 10 %, paddle-force
+    /// spike over 25 % of its range, drift over 0.1 dx in a second) or blew up (with the core's typed error);
+    /// write OUT (SVG) and the same cells as JSON beside it. About 15 minutes on 2 cores.
     Stability {
         #[arg(long, default_value = "docs/stability_map.svg")]
         out: PathBuf,

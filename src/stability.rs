@@ -4,8 +4,9 @@
 //!
 //! Axes (the dam break at dx = 0.01 m unless said): a fixed time step in multiples of the acoustic limit h/c0;
 //! the sound speed c0 in multiples of the largest flow speed √(2gH); the free-surface rule's β; the wall
-//! repulsion of mirror walls; the paddle signal of an irregular wave, blended or not; and long runs of still
-//! water (the largest speed after t, against 1 % of √(gd)).
+//! repulsion of mirror walls; the paddle signal of the irregular wave, blended or not (the paddle force's
+//! largest 5 ms jump against its range); and long runs of still water with either kernel (the largest particle
+//! displacement in the second before t, against 0.1 dx).
 
 use crate::scene::Scene;
 use crate::sph::SimError;
@@ -121,6 +122,134 @@ pub fn repulsion_cell(scenes: &Path, reference: &Path, coefficient: f64) -> Resu
     })
 }
 
+/// Bound on the paddle-force spike for "stable": the largest jump of the force between 5 ms samples is under a
+/// quarter of the force's range over the run. A sinusoidal force of range R and period T changes by at most
+/// π R Δt / T per sample: 2 % of R at the signal's shortest period (0.8 s), so the bound leaves ten times that
+/// for the pressure noise of WCSPH.
+pub const PADDLE_SPIKE_BOUND: f64 = 0.25;
+
+/// The seed's irregular paddle signal (its four cycles, paddle amplitudes × `scale`) in a 4 m flume at
+/// dx = 0.04 m, blended (the seed's tanh, eqs. 1.13–1.16) or not (`blended = false`: the velocity jumps at every
+/// junction and at the end). Measures the largest jump of the paddle force between 5 ms samples over its range.
+pub fn paddle_signal_cell(scenes: &Path, blended: bool, scale: f64) -> Result<Cell, String> {
+    let cycles = [(0.03, 1.2), (0.06, 1.6), (0.02, 0.8), (0.045, 1.4)]
+        .iter()
+        .map(|(a, t)| format!("{{amplitude_m={},period_s={t}}}", a * scale))
+        .collect::<Vec<_>>()
+        .join(",");
+    let blending = if blended {
+        "tanh_gomez_gesteira2005"
+    } else {
+        "none"
+    };
+    let sets = vec![
+        "sph.dx_m=0.04".to_string(),
+        "tank.length_m=4.2".into(),
+        // dx = 0.04 m needs 0.2 m behind the paddle for its wall lines, plus the backward stroke.
+        "paddle.x_rest_m=0.32".into(),
+        "fluid.0.x_m=0.32".into(),
+        "fluid.0.width_m=3.88".into(),
+        "sponge={x_start_m=2.7,x_end_m=4.2,strength_per_s=10.0}".into(),
+        "run.end_time_s=5.5".into(),
+        "paddle.allow_discontinuous=true".into(),
+        format!("paddle.motion={{method=\"irregular_cycles\",blending=\"{blending}\",cycles=[{cycles}]}}"),
+        "probes=[{name=\"f\",kind=\"paddle_force\"}]".into(),
+    ];
+    let scene =
+        Scene::load(&scenes.join("irregular_zheng2012.toml"), &sets).map_err(|e| e.to_string())?;
+    let axis = if blended {
+        "paddle signal, tanh-blended"
+    } else {
+        "paddle signal, unblended"
+    };
+    let setting = format!("amplitude × {scale}");
+    let f = match crate::cases::sample(&scene, 0.005, scene.end_time_s) {
+        Ok((_, mut cols)) => cols.swap_remove(0),
+        Err(failure) => {
+            return Ok(Cell {
+                axis,
+                setting,
+                outcome: Outcome::BlewUp { failure },
+            })
+        }
+    };
+    let range =
+        f.iter().copied().fold(f64::MIN, f64::max) - f.iter().copied().fold(f64::MAX, f64::min);
+    let jump = f
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .fold(0.0, f64::max);
+    Ok(Cell {
+        axis,
+        setting,
+        outcome: classify(Ok(jump / range), PADDLE_SPIKE_BOUND),
+    })
+}
+
+/// Bound on the still-water drift for "stable": every particle moves less than 0.1 dx in one second (the
+/// still-water validation target).
+pub const DRIFT_BOUND_DX: f64 = 0.1;
+
+/// Still water 0.2 m deep in a 0.3 m tank at dx = 0.01 m with `sets` (a kernel choice), run to the last of
+/// `ends` (s): for each end, the largest particle displacement over the second before it, in dx.
+pub fn long_run_cells(
+    axis: &'static str,
+    sets: &[&str],
+    ends: &[f64],
+) -> Result<Vec<Cell>, String> {
+    let text =
+        "[run]\nend_time_s = 1.0\n[sph]\ndx_m = 0.01\n[tank]\nlength_m = 0.3\nheight_m = 0.3\n\
+                [[fluid]]\nwidth_m = 0.3\nheight_m = 0.2\n";
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let scene =
+        Scene::from_text(Path::new("still_water.toml"), text, &sets).map_err(|e| e.to_string())?;
+    let mut flume = crate::sph::Flume::new(scene.params.clone(), scene.geometry.clone());
+    let positions = |f: &crate::sph::Flume| {
+        let ps = f.particles();
+        let mut v: Vec<(u32, f64, f64)> = (ps.n_boundary..ps.len())
+            .map(|i| (ps.id[i], ps.x[i], ps.y[i]))
+            .collect();
+        v.sort_by_key(|p| p.0);
+        v
+    };
+    let mut cells = vec![];
+    for &end in ends {
+        let setting = format!("t = {end} s");
+        let outcome = match flume
+            .advance_to(end - 1.0)
+            .map(|_| positions(&flume))
+            .and_then(|before| flume.advance_to(end).map(|_| before))
+        {
+            Err(failure) => Outcome::BlewUp { failure },
+            Ok(before) => {
+                let after = positions(&flume);
+                let drift = before
+                    .iter()
+                    .zip(&after)
+                    .map(|(a, b)| (a.1 - b.1).hypot(a.2 - b.2))
+                    .fold(0.0, f64::max)
+                    / scene.params.dx_m;
+                classify(Ok(drift), DRIFT_BOUND_DX)
+            }
+        };
+        cells.push(Cell {
+            axis,
+            setting,
+            outcome,
+        });
+    }
+    Ok(cells)
+}
+
+/// The kernels of the long-run axes: the default cubic spline, and the still-water configuration (Wendland C2,
+/// h = 2 dx, Adami walls).
+pub const LONG_RUN_CUBIC: &[&str] = &[];
+pub const LONG_RUN_WENDLAND: &[&str] = &[
+    "sph.kernel=\"wendland_c2\"",
+    "sph.h_over_dx=2.0",
+    "sph.boundary={method=\"mirror_particles\",layers=4,wall_pressure=\"adami2012\"}",
+];
+
 /// The chart: one row per axis, one box per setting, coloured by outcome, with the error or failure kind.
 pub fn chart(cells: &[Cell], out: &Path) -> Result<(), String> {
     use plotters::prelude::*;
@@ -231,6 +360,19 @@ pub fn map(
     for r in [0.0, 0.4, 3.924, 40.0] {
         push(repulsion_cell(scenes, reference, r)?, &mut cells);
     }
+    for blended in [true, false] {
+        for k in [1.0, 1.5] {
+            push(paddle_signal_cell(scenes, blended, k)?, &mut cells);
+        }
+    }
+    for (axis, sets) in [
+        ("long run, cubic h = 1.3 dx", LONG_RUN_CUBIC),
+        ("long run, Wendland h = 2 dx", LONG_RUN_WENDLAND),
+    ] {
+        for c in long_run_cells(axis, sets, &[2.0, 10.0, 30.0])? {
+            push(c, &mut cells);
+        }
+    }
     Ok(cells)
 }
 
@@ -282,6 +424,28 @@ mod tests {
         );
         let c = sound_speed_cell(&s, &r, 2.0).unwrap();
         assert!(blew_up_on_density(&c), "{c:?}");
+    }
+
+    /// The paddle-signal edge: the seed's irregular cycles blended by its tanh run with a smooth paddle force
+    /// (largest 5 ms jump 11 % of the force's range); unblended, the velocity jumps at each junction hit the
+    /// paddle force with water-hammer spikes of 53 % of its range (degraded). Neither blows up at these amplitudes.
+    #[test]
+    fn the_unblended_paddle_signal_degrades_and_the_blended_one_runs() {
+        let (s, _) = dirs();
+        let blended = paddle_signal_cell(&s, true, 1.0).unwrap();
+        assert_eq!(blended.outcome.name(), "stable", "{blended:?}");
+        let raw = paddle_signal_cell(&s, false, 1.0).unwrap();
+        assert_eq!(raw.outcome.name(), "degraded", "{raw:?}");
+    }
+
+    /// The long-run edge between kernels: still water with the default cubic spline (h = 1.3 dx) rearranges its
+    /// lattice in the second second (particles move 1.09 dx); with Wendland C2 at h = 2 dx they move 0.06 dx.
+    #[test]
+    fn still_water_with_the_cubic_spline_rearranges_and_with_wendland_stays() {
+        let cubic = long_run_cells("cubic", LONG_RUN_CUBIC, &[2.0]).unwrap();
+        assert_eq!(cubic[0].outcome.name(), "degraded", "{cubic:?}");
+        let wendland = long_run_cells("wendland", LONG_RUN_WENDLAND, &[2.0]).unwrap();
+        assert_eq!(wendland[0].outcome.name(), "stable", "{wendland:?}");
     }
 
     /// Mirror walls hold the dam break without Monaghan's repulsion (the mirror pressure alone keeps the fluid

@@ -109,32 +109,43 @@ impl SweepCase {
         let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
         match self {
             SweepCase::DamBreak => ("dam_break_zheng2012.toml", vec![]),
+            // The paddle 0.2 m from the back wall (room for the wall lines at dx = 0.02 m), gauges 1.5, 2.5 and
+            // 3.5 m from it as in the scene; every spacing divides the paddle's and the water's extents.
             SweepCase::Solitary => (
                 "solitary_zheng2012.toml",
                 s(&[
                     "sph.h_over_dx=2.0",
                     "sph.boundary={method=\"mirror_particles\",layers=4}",
+                    "paddle.x_rest_m=0.2",
+                    "fluid.0.x_m=0.2",
+                    "fluid.0.width_m=4.9",
+                    "probes=[{name=\"g1.5\",kind=\"surface_elevation\",x_m=1.7},{name=\"g2.5\",kind=\"surface_elevation\",x_m=2.7},{name=\"g3.5\",kind=\"surface_elevation\",x_m=3.7}]",
                 ]),
             ),
+            // The validation test's 7 m flume with the paddle 0.35 m from the back wall (room for the wall lines
+            // at dx = 0.05 m); gauges 2.0–4.35 m from the paddle.
             SweepCase::Regular => (
                 "regular_zheng2012.toml",
                 s(&[
-                    "tank.length_m=7.2",
+                    "tank.length_m=7.35",
+                    "paddle.x_rest_m=0.35",
+                    "fluid.0.x_m=0.35",
                     "fluid.0.width_m=7.0",
-                    "sponge={x_start_m=5.2,x_end_m=7.2,strength_per_s=10.0}",
+                    "sponge={x_start_m=5.35,x_end_m=7.35,strength_per_s=10.0}",
                     "run.end_time_s=10.0",
-                    "probes=[{name=\"g2.0\",kind=\"surface_elevation\",x_m=2.2},{name=\"g2.7\",kind=\"surface_elevation\",x_m=2.9},{name=\"g3.5\",kind=\"surface_elevation\",x_m=3.7},{name=\"r4.0\",kind=\"surface_elevation\",x_m=4.2},{name=\"r4.35\",kind=\"surface_elevation\",x_m=4.55}]",
+                    "probes=[{name=\"g2.0\",kind=\"surface_elevation\",x_m=2.35},{name=\"g2.7\",kind=\"surface_elevation\",x_m=3.05},{name=\"g3.5\",kind=\"surface_elevation\",x_m=3.85},{name=\"r4.0\",kind=\"surface_elevation\",x_m=4.35},{name=\"r4.35\",kind=\"surface_elevation\",x_m=4.7}]",
                 ]),
             ),
             SweepCase::Beach => ("beach_runup_nonbreaking.toml", vec![]),
         }
     }
-    /// Default spacings (m): four, the particle count spanning 8× or more.
+    /// Default spacings (m): four, the particle count spanning 8× or more, each dividing the case's extents (a
+    /// block that is not a whole number of spacings leaves a sliver at a wall).
     pub fn default_dx(self) -> Vec<f64> {
         match self {
             SweepCase::DamBreak => vec![0.01, 0.005, 0.0025, 0.00125],
-            SweepCase::Solitary => vec![0.01, 0.0071, 0.005, 0.0035],
-            SweepCase::Regular => vec![0.04, 0.0283, 0.02, 0.0141],
+            SweepCase::Solitary => vec![0.02, 0.0125, 0.01, 0.00625],
+            SweepCase::Regular => vec![0.05, 0.035, 0.025, 0.0175],
             SweepCase::Beach => vec![0.01, 0.0071, 0.005, 0.0035],
         }
     }
@@ -407,6 +418,21 @@ mod tests {
         mark_pareto(&mut pts);
         let front: Vec<bool> = pts.iter().map(|p| p.pareto).collect();
         assert_eq!(front, vec![true, true, false, true, false]);
+    }
+
+    #[test]
+    fn every_default_spacing_of_every_case_is_a_valid_scene() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes");
+        for name in CASES {
+            let case = SweepCase::parse(name).unwrap();
+            let (file, sets) = case.scene();
+            for dx in case.default_dx() {
+                let mut sets = sets.clone();
+                sets.push(format!("sph.dx_m={dx}"));
+                Scene::load(&dir.join(file), &sets)
+                    .unwrap_or_else(|e| panic!("{name} at {dx}: {e}"));
+            }
+        }
     }
 
     #[test]
