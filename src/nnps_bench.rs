@@ -41,17 +41,15 @@ impl Layout {
     }
 }
 
-/// Deterministic jitter in `[-0.05, 0.05)` spacings for point `i`, coordinate `k` (SplitMix64 of the index).
+/// Deterministic jitter in `[-0.05, 0.05)` spacings for point `i`, coordinate `k`: SplitMix64 seeded by the
+/// index, so the layout is the same everywhere.
 fn jitter(i: usize, k: u64) -> f64 {
-    let mut z = (i as u64)
+    use crate::sph::rng::SplitMix64;
+    let seed = (i as u64)
         .wrapping_mul(2)
         .wrapping_add(k)
-        .wrapping_add(1)
-        .wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    ((z >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.1
+        .wrapping_mul(SplitMix64::GAMMA);
+    (SplitMix64(seed).next_f64() - 0.5) * 0.1
 }
 
 /// Exactly `n` points of `kind` with spacing [`SPACING`], and the search radius 2 × 1.3 × spacing (support 2h of

@@ -10,6 +10,7 @@ pub mod params;
 pub mod particles;
 pub mod physics;
 pub mod probes;
+pub mod rng;
 
 pub use error::{FailureKind, SimError, Stage};
 pub use flume::{fnv1a, Flume, FlumeStats, StageObserver, StateError};

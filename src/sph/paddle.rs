@@ -4,6 +4,7 @@
 //! Every drive here is C¹ from t = 0 (X(0) = U(0) = 0): jumps in position or velocity blow SPH up, which is why
 //! the seed smooths its irregular signal.
 
+use super::rng::SplitMix64;
 use serde::{Deserialize, Serialize};
 
 /// Paddle displacement (m) and velocity (m/s) at one time.
@@ -494,21 +495,6 @@ impl PaddleDrive for Cycles {
             x_m: s * x,
             u_m_s: ds * x + s * u,
         }
-    }
-}
-
-/// SplitMix64 (Steele et al. 2014): a few lines, and its stream is fixed by definition, so a seed names the same
-/// sea forever (a crate's generator may change its stream between versions).
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
     }
 }
 

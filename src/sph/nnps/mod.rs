@@ -265,18 +265,8 @@ impl NeighbourSearch for BruteForce {
 
 #[cfg(test)]
 pub(crate) mod test_sets {
-    /// Deterministic pseudo-random numbers for test layouts (SplitMix64), so tests need no extra crate.
-    pub struct SplitMix(pub u64);
-    impl SplitMix {
-        pub fn next_f64(&mut self) -> f64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^= z >> 31;
-            (z >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
+    /// Deterministic pseudo-random numbers for test layouts, so tests need no extra crate.
+    pub use crate::sph::rng::SplitMix64 as SplitMix;
 
     /// A lattice (pairs exactly at the cut-off when radius is a multiple of the spacing), random points,
     /// and a tight cluster.
