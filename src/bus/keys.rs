@@ -1,6 +1,7 @@
 //! Every zenoh key expression of the node, declared once: `sphflume/@v1/<id>/<topic>` for the topics of
 //! [`Topic`], `sphflume/@v1/<id>/ctl/<action>` for the control queryables, and the liveliness token
-//! `sphflume/@v1/<id>`.
+//! `sphflume/@v1/<id>`. Workers (`sphflume worker`) live under [`WORKERS`]: the liveliness token
+//! `sphflume/@v1/worker/<id>` and the queryable `sphflume/@v1/worker/<id>/run` (see [`WorkerKeys`]).
 
 use crate::wire::Topic;
 
@@ -56,6 +57,53 @@ impl Keys {
     }
 }
 
+/// Where workers live: `sphflume/@v1/worker/<id>`.
+pub const WORKERS: &str = "sphflume/@v1/worker";
+
+/// The keys of one worker.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct WorkerKeys {
+    id: String,
+}
+
+impl WorkerKeys {
+    /// The same rule as a node id.
+    pub fn new(id: &str) -> Result<WorkerKeys, String> {
+        Keys::new(id).map(|k| WorkerKeys { id: k.id })
+    }
+    pub fn id(&self) -> &str {
+        &self.id
+    }
+    /// The liveliness token sweeps discover the worker by.
+    pub fn token(&self) -> String {
+        format!("{WORKERS}/{}", self.id)
+    }
+    /// The queryable that takes a [`crate::wire::WorkRequest`].
+    pub fn run(&self) -> String {
+        format!("{WORKERS}/{}/run", self.id)
+    }
+    /// The liveliness key expression of `--workers PATTERN`: a full key expression (`sphflume/@v1/worker/*`)
+    /// as is, otherwise an id pattern under [`WORKERS`] where `*` matches any part of an id (`*`, `gpu-*`,
+    /// `w1`; zenoh spells `gpu-*` as `gpu-$*`).
+    pub fn discovery(pattern: &str) -> String {
+        if pattern.starts_with("sphflume/") {
+            pattern.to_string()
+        } else if pattern == "*" {
+            format!("{WORKERS}/*")
+        } else {
+            format!(
+                "{WORKERS}/{}",
+                pattern.replace("$*", "*").replace('*', "$*")
+            )
+        }
+    }
+    /// The worker id of a liveliness token key, if it is one.
+    pub fn id_of(token: &str) -> Option<&str> {
+        let id = token.strip_prefix(WORKERS)?.strip_prefix('/')?;
+        Keys::new(id).is_ok().then_some(id)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -72,5 +120,17 @@ mod tests {
         for bad in ["", "a/b", "a*", "$x", &"x".repeat(65)] {
             assert!(Keys::new(bad).is_err(), "{bad}");
         }
+        let w = WorkerKeys::new("w1").unwrap();
+        assert_eq!(w.token(), "sphflume/@v1/worker/w1");
+        assert_eq!(w.run(), "sphflume/@v1/worker/w1/run");
+        assert_eq!(WorkerKeys::discovery("*"), "sphflume/@v1/worker/*");
+        assert_eq!(WorkerKeys::discovery("gpu-*"), "sphflume/@v1/worker/gpu-$*");
+        assert_eq!(
+            WorkerKeys::discovery("sphflume/@v1/worker/**"),
+            "sphflume/@v1/worker/**"
+        );
+        assert_eq!(WorkerKeys::id_of("sphflume/@v1/worker/w1"), Some("w1"));
+        assert_eq!(WorkerKeys::id_of("sphflume/@v1/worker/w1/run"), None);
+        assert!(WorkerKeys::new("a/b").is_err());
     }
 }
