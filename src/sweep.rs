@@ -165,6 +165,8 @@ pub struct Point {
     pub status: String,
     /// On the Pareto front of (wall time, error) among the points that ran.
     pub pareto: bool,
+    /// Where it ran: `local`, or the id of the `sphflume worker` that ran it.
+    pub worker: String,
 }
 
 /// Run one point: the case's scene at `dx` with `variant`, in the current rayon pool.
@@ -175,10 +177,32 @@ pub fn run_point(
     dx: f64,
     variant_name: &str,
 ) -> Result<Point, String> {
-    let (file, mut sets) = case.scene();
+    let (file, sets) = case.scene();
     let path = scenes_dir.join(file);
+    let text = std::fs::read_to_string(&path).map_err(|source| {
+        crate::scene::SceneError::Read {
+            file: path.clone(),
+            source,
+        }
+        .to_string()
+    })?;
+    point_from_text(case, &path, &text, &sets, reference_dir, dx, variant_name)
+}
+
+/// [`run_point`] of a scene already read: `path` names it (and is where files it refers to are looked for),
+/// `sets` are the case's overrides. The one code path of a point, local or on a `sphflume worker`.
+pub fn point_from_text(
+    case: SweepCase,
+    path: &Path,
+    text: &str,
+    case_sets: &[String],
+    reference_dir: &Path,
+    dx: f64,
+    variant_name: &str,
+) -> Result<Point, String> {
+    let mut sets = case_sets.to_vec();
     sets.push(format!("sph.dx_m={dx}"));
-    let base = Scene::load(&path, &sets).map_err(|e| e.to_string())?;
+    let base = Scene::from_text(path, text, &sets).map_err(|e| e.to_string())?;
     let v = variant(
         variant_name,
         dx,
@@ -192,8 +216,8 @@ pub fn run_point(
         )
     })?;
     sets.extend(v.sets.iter().cloned());
-    let scene =
-        Scene::load(&path, &sets).map_err(|e| format!("{variant_name} at dx = {dx}: {e}"))?;
+    let scene = Scene::from_text(path, text, &sets)
+        .map_err(|e| format!("{variant_name} at dx = {dx}: {e}"))?;
     let particles = crate::sph::Particles::layout(&scene.geometry, &scene.params).len();
     let t0 = Instant::now();
     let r = case.error(&scene, reference_dir);
@@ -212,6 +236,7 @@ pub fn run_point(
         error,
         status,
         pareto: false,
+        worker: "local".into(),
     })
 }
 
@@ -232,10 +257,10 @@ pub fn mark_pareto(points: &mut [Point]) {
 
 /// `sweep.csv`: one row per point.
 pub fn csv(points: &[Point]) -> String {
-    let mut s = String::from("case,variant,dx_m,particles,wall_s,error,pareto,status\n");
+    let mut s = String::from("case,variant,dx_m,particles,wall_s,error,pareto,status,worker\n");
     for p in points {
         s += &format!(
-            "{},{},{},{},{:.3},{},{},\"{}\"\n",
+            "{},{},{},{},{:.3},{},{},\"{}\",{}\n",
             p.case,
             p.variant,
             p.dx_m,
@@ -243,7 +268,8 @@ pub fn csv(points: &[Point]) -> String {
             p.wall_s,
             p.error,
             p.pareto,
-            p.status.replace('"', "'")
+            p.status.replace('"', "'"),
+            p.worker
         );
     }
     s
@@ -380,6 +406,7 @@ mod tests {
             error: e,
             status: "ok".into(),
             pareto: false,
+            worker: "local".into(),
         }
     }
 
@@ -419,9 +446,71 @@ pub struct SweepArgs {
     pub reference_dir: PathBuf,
 }
 
+/// Runs a sweep's points: [`Local`] in this process, or spread over `sphflume worker`s (`bus::workers`).
+/// `run` gets `(dx, variant)` pairs and returns their points in the same order (or the first error, as a local
+/// run would), calling `done` for each point as it completes.
+pub trait Runner {
+    fn run(
+        &mut self,
+        case: SweepCase,
+        a: &SweepArgs,
+        jobs: &[(f64, String)],
+        done: &mut dyn FnMut(&Point),
+    ) -> Result<Vec<Point>, String>;
+}
+
+/// Every point here, one after another, in the current rayon pool.
+pub struct Local;
+
+impl Runner for Local {
+    fn run(
+        &mut self,
+        case: SweepCase,
+        a: &SweepArgs,
+        jobs: &[(f64, String)],
+        done: &mut dyn FnMut(&Point),
+    ) -> Result<Vec<Point>, String> {
+        let mut points = vec![];
+        for (dx, v) in jobs {
+            let p = run_point(case, &a.scenes_dir, &a.reference_dir, *dx, v)?;
+            done(&p);
+            points.push(p);
+        }
+        Ok(points)
+    }
+}
+
+/// The line `sphflume sweep` prints for a point.
+pub fn point_line(p: &Point) -> String {
+    format!(
+        "{} {:<22} dx = {:<8} {:>7} particles {:>9.2} s  error {:.4}  {}{}",
+        p.case,
+        p.variant,
+        p.dx_m,
+        p.particles,
+        p.wall_s,
+        p.error,
+        p.status,
+        if p.worker == "local" {
+            String::new()
+        } else {
+            format!("  (worker {})", p.worker)
+        }
+    )
+}
+
 /// Run a sweep, printing a line per point, and write its CSV, JSON and chart. Every resolution runs with the
 /// defaults; the variants run at every resolution too.
-pub fn sweep_cli(a: &SweepArgs, mut say: impl FnMut(&str)) -> Result<Vec<Point>, String> {
+pub fn sweep_cli(a: &SweepArgs, say: impl FnMut(&str)) -> Result<Vec<Point>, String> {
+    sweep_cli_with(a, &mut Local, say)
+}
+
+/// [`sweep_cli`] with its points run by `runner`.
+pub fn sweep_cli_with(
+    a: &SweepArgs,
+    runner: &mut dyn Runner,
+    mut say: impl FnMut(&str),
+) -> Result<Vec<Point>, String> {
     let case = SweepCase::parse(&a.case)
         .ok_or_else(|| format!("unknown case {:?}; known: {}", a.case, CASES.join(", ")))?;
     let dxs = a.dx.clone().unwrap_or_else(|| case.default_dx());
@@ -441,23 +530,11 @@ pub fn sweep_cli(a: &SweepArgs, mut say: impl FnMut(&str)) -> Result<Vec<Point>,
         }
     }
     std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", a.out.display()))?;
-    let mut points = vec![];
-    for v in &variants {
-        for &dx in &dxs {
-            let p = run_point(case, &a.scenes_dir, &a.reference_dir, dx, v)?;
-            say(&format!(
-                "{} {:<22} dx = {:<8} {:>7} particles {:>9.2} s  error {:.4}  {}",
-                case.name(),
-                p.variant,
-                p.dx_m,
-                p.particles,
-                p.wall_s,
-                p.error,
-                p.status
-            ));
-            points.push(p);
-        }
-    }
+    let jobs: Vec<(f64, String)> = variants
+        .iter()
+        .flat_map(|v| dxs.iter().map(move |&dx| (dx, v.clone())))
+        .collect();
+    let mut points = runner.run(case, a, &jobs, &mut |p| say(&point_line(p)))?;
     mark_pareto(&mut points);
     let (csv_path, json_path, svg_path) = outputs(&a.out);
     crate::run::write_atomic(&csv_path, csv(&points).as_bytes()).map_err(|e| e.to_string())?;
