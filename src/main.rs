@@ -158,6 +158,54 @@ enum Command {
         /// The reference data.
         #[arg(long, default_value = "../shared/reference")]
         reference: PathBuf,
+        /// Spread the points over the `sphflume worker`s found on zenoh whose ids match PATTERN (`*`: every
+        /// worker; `gpu-*`; or a key expression such as sphflume/@v1/worker/*). Each worker gets the next point
+        /// when it answers; a point whose worker fails, refuses or times out runs here, and every point runs here
+        /// when no worker is found. Results are bit-identical to a local sweep (only wall_s differs); the
+        /// `worker` column says where each point ran. Needs --connect to reach the workers.
+        #[arg(long, value_name = "PATTERN")]
+        workers: Option<String>,
+        /// With --workers: endpoint of a worker (or of a zenoh peer that knows them) to connect to, e.g.
+        /// tcp/127.0.0.1:7460. Repeatable.
+        #[arg(long, value_name = "ENDPOINT")]
+        connect: Vec<String>,
+        /// With --workers: how long to look for workers (s).
+        #[arg(long, value_name = "SECONDS", default_value_t = 2.0)]
+        discover: f64,
+        /// With --workers: longest wait for one point (s) before it runs here instead.
+        #[arg(long, value_name = "SECONDS", default_value_t = 3600.0)]
+        worker_timeout: f64,
+    },
+    /// Serve runs to sweeps over zenoh: declares the liveliness token sphflume/@v1/worker/<id> and the
+    /// queryable sphflume/@v1/worker/<id>/run, which takes a sphflume.work_request.v1 (a scene as text with its
+    /// overrides and the files it names; optionally a sweep point: case, dx, variant) and answers a
+    /// sphflume.work_reply.v1 (the run's summary and series, or the point). Runs one request at a time and
+    /// refuses others as busy; malformed requests are refused with the reason and counted. Ends on SIGINT or
+    /// SIGTERM. Example: `sphflume worker --id w1 --listen tcp/127.0.0.1:7460`, then
+    /// `sphflume sweep dam-break --workers '*' --connect tcp/127.0.0.1:7460`.
+    Worker {
+        /// Worker id (letters, digits, '_', '-'): keys are sphflume/@v1/worker/<id>/...
+        #[arg(long, default_value = "worker")]
+        id: String,
+        /// Threads per run (default: all cores). Results are bit-identical at any count.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Endpoint to listen on (repeatable). Default tcp/127.0.0.1:7460. Off loopback needs --allow-remote.
+        #[arg(long, value_name = "ENDPOINT")]
+        listen: Vec<String>,
+        /// Endpoint to connect to (repeatable), e.g. another worker's.
+        #[arg(long, value_name = "ENDPOINT")]
+        connect: Vec<String>,
+        /// Allow --listen on a non-loopback address.
+        #[arg(long)]
+        allow_remote: bool,
+        /// Join zenoh's UDP multicast scouting (off by default).
+        #[arg(long)]
+        multicast: bool,
+        /// The validation cases' reference data on this machine (a sweep point's error is measured against
+        /// them; scenes arrive with the request).
+        #[arg(long, default_value = "../shared/reference")]
+        reference: PathBuf,
     },
     /// Where methods fail: vary one setting at a time (fixed time step, sound speed, free-surface β, wall
     /// repulsion) on the seed's dam break at dx = 0.01 m; classify each run as stable, degraded (front error over
@@ -373,6 +421,112 @@ mod serve {
         b.build_global().map_err(|e| e.to_string())
     }
 
+    /// `sphflume worker`.
+    #[cfg_attr(not(feature = "bus"), allow(dead_code))]
+    pub struct WorkerArgs {
+        pub id: String,
+        pub threads: Option<usize>,
+        pub listen: Vec<String>,
+        pub connect: Vec<String>,
+        pub allow_remote: bool,
+        pub multicast: bool,
+        pub reference: PathBuf,
+    }
+
+    /// The default endpoint of `sphflume worker`.
+    #[cfg(feature = "bus")]
+    const WORKER_LISTEN: &str = "tcp/127.0.0.1:7460";
+
+    #[cfg(feature = "bus")]
+    pub fn worker(a: WorkerArgs) -> ExitCode {
+        use sphflume::bus::{NetOptions, Worker, WorkerOptions};
+        let listen = if a.listen.is_empty() {
+            vec![WORKER_LISTEN.to_string()]
+        } else {
+            a.listen
+        };
+        let (id, id_log) = (a.id.clone(), a.id.clone());
+        let w = Worker::start(
+            WorkerOptions {
+                id: a.id,
+                net: NetOptions {
+                    listen: listen.clone(),
+                    connect: a.connect,
+                    multicast: a.multicast,
+                    allow_remote: a.allow_remote,
+                },
+                reference_dir: a.reference,
+                threads: a.threads,
+            },
+            move |line| outln!("worker {id_log}: {line}"),
+        );
+        let w = match w {
+            Ok(w) => w,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        outln!(
+            "sphflume worker: ready on {}, keys sphflume/@v1/worker/{}/run",
+            listen.join(", "),
+            id
+        );
+        if let Err(e) = sphflume::bus::wait_for_signal() {
+            eprintln!("error: {e}");
+        }
+        match w.stop() {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(3)
+            }
+        }
+    }
+
+    /// The runner of `sweep --workers`.
+    #[cfg(feature = "bus")]
+    pub fn spread(
+        pattern: String,
+        connect: Vec<String>,
+        discover: f64,
+        timeout: f64,
+    ) -> Result<Box<dyn sphflume::sweep::Runner + Send>, String> {
+        let secs = |what: &str, s: f64| {
+            if s.is_finite() && s > 0.0 && s <= 86400.0 * 7.0 {
+                Ok(std::time::Duration::from_secs_f64(s))
+            } else {
+                Err(format!("--{what}: {s} s is not a positive time"))
+            }
+        };
+        Ok(Box::new(sphflume::bus::Spread {
+            pattern,
+            net: sphflume::bus::NetOptions {
+                connect,
+                ..Default::default()
+            },
+            discover: secs("discover", discover)?,
+            timeout: secs("worker-timeout", timeout)?,
+            note: Box::new(|l| outln!("{l}")),
+        }))
+    }
+
+    #[cfg(not(feature = "bus"))]
+    pub fn worker(_: WorkerArgs) -> ExitCode {
+        eprintln!("error: worker: this sphflume was built without the `bus` feature (zenoh)");
+        ExitCode::from(2)
+    }
+
+    #[cfg(not(feature = "bus"))]
+    pub fn spread(
+        _: String,
+        _: Vec<String>,
+        _: f64,
+        _: f64,
+    ) -> Result<Box<dyn sphflume::sweep::Runner + Send>, String> {
+        Err("--workers: this sphflume was built without the `bus` feature (zenoh)".into())
+    }
+
     #[cfg(not(feature = "bus"))]
     pub fn serve(_: ServeArgs) -> ExitCode {
         eprintln!("error: serve: this sphflume was built without the `bus` feature (zenoh)");
@@ -548,6 +702,23 @@ fn main() -> ExitCode {
             threads,
             set,
         }),
+        Command::Worker {
+            id,
+            threads,
+            listen,
+            connect,
+            allow_remote,
+            multicast,
+            reference,
+        } => serve::worker(serve::WorkerArgs {
+            id,
+            threads,
+            listen,
+            connect,
+            allow_remote,
+            multicast,
+            reference,
+        }),
         Command::Replay {
             file,
             drive: true,
@@ -680,10 +851,28 @@ fn main() -> ExitCode {
             threads,
             scenes,
             reference,
+            workers,
+            connect,
+            discover,
+            worker_timeout,
         } => {
             let pool = match pool(threads) {
                 Ok(p) => p,
                 Err(code) => return code,
+            };
+            let mut runner: Box<dyn sphflume::sweep::Runner + Send> = match workers {
+                None if !connect.is_empty() => {
+                    eprintln!("error: --connect is for --workers");
+                    return ExitCode::from(2);
+                }
+                None => Box::new(sphflume::sweep::Local),
+                Some(p) => match serve::spread(p, connect, discover, worker_timeout) {
+                    Ok(r) => r,
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        return ExitCode::from(2);
+                    }
+                },
             };
             let args = sphflume::sweep::SweepArgs {
                 case,
@@ -693,7 +882,9 @@ fn main() -> ExitCode {
                 scenes_dir: scenes,
                 reference_dir: reference,
             };
-            match pool.install(|| sphflume::sweep::sweep_cli(&args, |l| outln!("{l}"))) {
+            match pool.install(|| {
+                sphflume::sweep::sweep_cli_with(&args, runner.as_mut(), |l| outln!("{l}"))
+            }) {
                 Ok(_) => ExitCode::SUCCESS,
                 Err(e) => {
                     eprintln!("error: {e}");

@@ -1,17 +1,20 @@
 //! The zenoh side of sphflume (cargo feature `bus`): the node (`sphflume serve`), republishing a recording
-//! (`sphflume replay`), and a small client for controllers. Keys are in [`keys`], the one zenoh configuration
-//! in [`config`], the messages in [`crate::wire`].
+//! (`sphflume replay`), a small client for controllers, and sweep workers (`sphflume worker`,
+//! `sweep --workers`, in [`workers`]). Keys are in [`keys`], the one zenoh configuration in [`config`], the
+//! messages in [`crate::wire`].
 
 pub mod client;
 pub mod config;
 pub mod keys;
 pub mod node;
 pub mod replay;
+pub mod workers;
 
 pub use client::Client;
 pub use config::{NetOptions, DEFAULT_LISTEN};
 pub use keys::Keys;
 pub use node::{Node, NodeOptions};
+pub use workers::{Spread, Worker, WorkerClient, WorkerOptions};
 
 /// Block until SIGINT or SIGTERM.
 pub fn wait_for_signal() -> Result<(), String> {
