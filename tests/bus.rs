@@ -194,3 +194,257 @@ fn free_mode_runs_pauses_and_resumes() {
     drop(c);
     node.stop().unwrap();
 }
+
+// ---- Sweep workers: the real `sphflume worker` and `sphflume sweep --workers` on loopback. ----
+
+/// A `sphflume worker` process, killed (by its PID) when dropped.
+struct WorkerProc {
+    child: std::process::Child,
+    endpoint: String,
+    /// Its stdout lines, as they come.
+    lines: std::sync::mpsc::Receiver<String>,
+}
+
+impl Drop for WorkerProc {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn sphflume() -> std::process::Command {
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_sphflume"));
+    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c
+}
+
+/// Start worker `id` on a free loopback port, one thread, and wait for it to say it is ready.
+fn worker(id: &str) -> WorkerProc {
+    use std::io::BufRead;
+    let endpoint = format!("tcp/127.0.0.1:{}", free_port());
+    let mut child = sphflume()
+        .args([
+            "worker",
+            "--id",
+            id,
+            "--threads",
+            "1",
+            "--listen",
+            &endpoint,
+        ])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .expect("sphflume worker starts");
+    let out = child.stdout.take().unwrap();
+    let (tx, lines) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for l in std::io::BufReader::new(out).lines().map_while(Result::ok) {
+            let _ = tx.send(l);
+        }
+    });
+    let w = WorkerProc {
+        child,
+        endpoint,
+        lines,
+    };
+    let ready = w
+        .lines
+        .recv_timeout(T)
+        .expect("the worker says it is ready");
+    assert!(ready.starts_with("sphflume worker: ready"), "{ready}");
+    w
+}
+
+/// Run `sphflume sweep dam-break` on a coarse grid with `extra` arguments; its stdout and CSV rows.
+fn sweep(out: &str, extra: &[&str]) -> (String, Vec<Vec<String>>) {
+    let dir = tmp(out);
+    let o = sphflume()
+        .args([
+            "sweep",
+            "dam-break",
+            "--dx",
+            "0.02,0.01",
+            "--variants",
+            "defaults,fixed_dt,dynamic_boundary",
+            "--threads",
+            "1",
+            "--reference",
+            "../shared/reference",
+            "--out",
+        ])
+        .arg(&dir)
+        .args(extra)
+        .output()
+        .expect("sphflume sweep runs");
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        o.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let mut rows = csv
+        .lines()
+        .map(|l| l.split(',').map(String::from).collect::<Vec<_>>());
+    let head = rows.next().unwrap();
+    assert_eq!(
+        head.join(","),
+        "case,variant,dx_m,particles,wall_s,error,pareto,status,worker"
+    );
+    (stdout, rows.collect())
+}
+
+/// The columns that must not depend on where a point ran: all but wall_s, pareto (from wall_s) and worker.
+fn results(rows: &[Vec<String>]) -> Vec<Vec<String>> {
+    rows.iter()
+        .map(|r| [0, 1, 2, 3, 5, 7].iter().map(|&k| r[k].clone()).collect())
+        .collect()
+}
+
+#[test]
+fn sweep_over_two_workers_is_bit_identical_to_a_local_sweep_and_falls_back_without_workers() {
+    let (w1, w2) = (worker("w1"), worker("w2"));
+    let (_, local) = sweep("sweep-local", &[]);
+    assert_eq!(local.len(), 6);
+    assert!(local.iter().all(|r| r[8] == "local"), "{local:?}");
+
+    let (said, spread) = sweep(
+        "sweep-workers",
+        &[
+            "--workers",
+            "*",
+            "--connect",
+            &w1.endpoint,
+            "--connect",
+            &w2.endpoint,
+        ],
+    );
+    assert!(said.contains("6 points over 2 workers (w1, w2)"), "{said}");
+    assert_eq!(results(&spread), results(&local), "{said}");
+    for w in ["w1", "w2"] {
+        assert!(spread.iter().any(|r| r[8] == w), "{w} ran no point: {said}");
+    }
+    assert!(
+        spread.iter().all(|r| r[8] == "w1" || r[8] == "w2"),
+        "{said}"
+    );
+    drop((w1, w2));
+
+    // Nobody there: every point runs here, with the same results, and the sweep says so.
+    let nobody = format!("tcp/127.0.0.1:{}", free_port());
+    let (said, fallback) = sweep(
+        "sweep-fallback",
+        &["--workers", "*", "--connect", &nobody, "--discover", "0.5"],
+    );
+    assert!(said.contains("no worker found"), "{said}");
+    assert_eq!(results(&fallback), results(&local));
+    assert!(fallback.iter().all(|r| r[8] == "local"));
+}
+
+#[test]
+fn a_worker_refuses_bad_and_concurrent_requests_and_keeps_serving() {
+    use sphflume::bus::workers::{request, AskError};
+    let w = worker("solo");
+    let client = sphflume::bus::WorkerClient::connect(&NetOptions {
+        connect: vec![w.endpoint.clone()],
+        ..Default::default()
+    })
+    .unwrap();
+    assert_eq!(client.discover("so*", T).unwrap(), vec!["solo".to_string()]);
+    let scene =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes/dam_break_zheng2012.toml");
+    let sets = vec![
+        "sph.dx_m=0.02".to_string(),
+        "run.end_time_s=0.1".to_string(),
+    ];
+
+    // Malformed, wrong schema, and a scene that does not validate: refused with the reason, counted.
+    let mut bad_scene = request("bad", &scene, &sets, None).unwrap();
+    bad_scene.overrides.push("sph.dx_m=-1".into());
+    for (payload, why) in [
+        (b"{not json".to_vec(), "sphflume.work_request.v1"),
+        (
+            br#"{"schema":"sphflume.work_request.v2","id":"x","scene_name":"a.toml","scene_text":""}"#
+                .to_vec(),
+            "unknown variant",
+        ),
+        (serde_json::to_vec(&bad_scene).unwrap(), "sph.dx_m"),
+    ] {
+        match client.ask_raw("solo", payload, T) {
+            Err(AskError::Refused(r)) => {
+                assert!(!r.ok && !r.busy);
+                let e = r.error.unwrap();
+                assert!(e.contains(why), "{e}");
+                assert!(!e.contains("sphflume-worker-"), "names the worker's temp dir: {e}");
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    // Still serving: the run's summary and series, identical to `sphflume run` here.
+    let req = request("good", &scene, &sets, None).unwrap();
+    let r = client.ask("solo", &req, T).unwrap();
+    assert!(r.ok, "{:?}", r.error);
+    assert_eq!((r.id.as_str(), r.worker.as_str()), ("good", "solo"));
+    assert_eq!((r.served, r.refused), (1, 3));
+    let out = tmp("worker-run-local");
+    let o = sphflume()
+        .arg("run")
+        .arg(&scene)
+        .args([
+            "--set",
+            &sets[0],
+            "--set",
+            &sets[1],
+            "--threads",
+            "1",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let series = std::fs::read_to_string(out.join("series.csv")).unwrap();
+    assert_eq!(r.series_csv.as_deref(), Some(series.as_str()));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    let remote = r.summary.unwrap();
+    for k in [
+        "particles",
+        "steps",
+        "sim_time_s",
+        "min_dt_s",
+        "max_dt_s",
+        "neighbour_rebuilds",
+    ] {
+        assert_eq!(remote[k], summary[k], "{k}");
+    }
+    assert_eq!(remote["scene"], "dam_break_zheng2012.toml");
+
+    // One request at a time: a second one while the first runs is refused as busy.
+    let long = request(
+        "long",
+        &scene,
+        &[
+            "sph.dx_m=0.01".to_string(),
+            "run.end_time_s=0.25".to_string(),
+        ],
+        None,
+    )
+    .unwrap();
+    std::thread::scope(|s| {
+        let first = s.spawn(|| client.ask("solo", &long, T));
+        std::thread::sleep(Duration::from_millis(150));
+        match client.ask("solo", &req, T) {
+            Err(AskError::Refused(r)) => assert!(r.busy, "{r:?}"),
+            other => panic!("expected busy: {other:?}"),
+        }
+        assert!(first.join().unwrap().unwrap().ok);
+    });
+    let lines: Vec<String> = w.lines.try_iter().collect();
+    assert!(
+        lines.iter().filter(|l| l.contains("refused")).count() >= 4,
+        "{lines:?}"
+    );
+}
