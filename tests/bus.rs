@@ -433,15 +433,35 @@ fn a_worker_refuses_bad_and_concurrent_requests_and_keeps_serving() {
         None,
     )
     .unwrap();
-    std::thread::scope(|s| {
-        let first = s.spawn(|| client.ask("solo", &long, T));
-        std::thread::sleep(Duration::from_millis(150));
-        match client.ask("solo", &req, T) {
-            Err(AskError::Refused(r)) => assert!(r.busy, "{r:?}"),
-            other => panic!("expected busy: {other:?}"),
+    // Poll with quick (malformed) requests while the long one runs: they are refused as busy. The long one is
+    // asked again if a poll happened to hold the worker when it arrived.
+    let done = std::sync::atomic::AtomicBool::new(false);
+    let busy_seen = std::thread::scope(|s| {
+        let first = s.spawn(|| loop {
+            match client.ask("solo", &long, T) {
+                Err(AskError::Refused(r)) if r.busy => continue,
+                r => {
+                    done.store(true, std::sync::atomic::Ordering::Release);
+                    break r;
+                }
+            }
+        });
+        let mut busy_seen = 0;
+        while !done.load(std::sync::atomic::Ordering::Acquire) {
+            match client.ask_raw("solo", b"poll".to_vec(), T) {
+                Err(AskError::Refused(r)) if r.busy => busy_seen += 1,
+                Err(AskError::Refused(r)) => assert!(r.error.unwrap().contains("work_request")),
+                other => panic!("{other:?}"),
+            }
+            std::thread::sleep(Duration::from_millis(20));
         }
         assert!(first.join().unwrap().unwrap().ok);
+        busy_seen
     });
+    assert!(
+        busy_seen > 0,
+        "no request was refused as busy while one ran"
+    );
     let lines: Vec<String> = w.lines.try_iter().collect();
     assert!(
         lines.iter().filter(|l| l.contains("refused")).count() >= 4,

@@ -144,7 +144,11 @@ impl Worker {
                         .map(|p| p.to_bytes().into_owned())
                         .unwrap_or_default();
                     let t0 = Instant::now();
-                    match serving.handle(&payload) {
+                    let answer = serving.handle(&payload);
+                    // Free before answering, so that the asker's next request, sent as soon as it has the
+                    // answer, is taken (the queue holds one).
+                    busy.store(false, Ordering::Release);
+                    match answer {
                         Ok((reply, what)) => {
                             log(&format!(
                                 "served {} (request {}) in {:.2} s",
@@ -162,8 +166,6 @@ impl Worker {
                             let _ = query.reply_err(r).wait();
                         }
                     }
-                    drop(query);
-                    busy.store(false, Ordering::Release);
                 }
                 drop(queryable);
                 drop(token);
