@@ -190,7 +190,7 @@ pub fn run_point(
 }
 
 /// [`run_point`] of a scene already read: `path` names it (and is where files it refers to are looked for),
-/// `sets` are the case's overrides. The one code path of a point, local or on a `sphflume worker`.
+/// `case_sets` are the case's overrides. The one code path of a point, local or on a `sphflume worker`.
 pub fn point_from_text(
     case: SweepCase,
     path: &Path,
