@@ -12,7 +12,14 @@ use crate::sph::paddle::PaddleMotion;
 use serde::Deserialize;
 use std::path::Path;
 
-/// The length a scene's resolution is counted in: its name and value (m).
+/// The names of the lengths resolution is counted in.
+pub const SCALES: [&str; 3] = [
+    "wave height H",
+    "still water depth d",
+    "water column height",
+];
+
+/// The length a scene's resolution is counted in: its name (one of [`SCALES`]) and value (m).
 pub fn resolution_scale(scene: &Scene) -> (&'static str, f64) {
     match &scene.paddle_motion {
         PaddleMotion::SolitaryGoring1978 { wave_height_m, .. }
