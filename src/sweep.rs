@@ -15,7 +15,8 @@ use std::time::Instant;
 pub enum SweepCase {
     /// The seed's dam break (n² = 2): surge-front RMS error against Martin & Moyce (1952), best gate shift.
     DamBreak,
-    /// The seed's solitary wave: |celerity error| against √(g(d + H)) between gauges 2 m apart.
+    /// The seed's solitary wave: the worse of |celerity error| against √(g(d + H)) between gauges 2 m apart and
+    /// the height lost between them (the celerity alone hardly changes with resolution: 0.2–0.3 %).
     Solitary,
     /// The seed's regular waves: worst height error at the gauges 2.0–3.5 m from the paddle.
     Regular,
@@ -99,7 +100,9 @@ impl SweepCase {
     pub fn metric(self) -> &'static str {
         match self {
             SweepCase::DamBreak => "surge-front RMS error vs Martin & Moyce (best gate shift)",
-            SweepCase::Solitary => "|celerity error| vs √(g(d+H))",
+            SweepCase::Solitary => {
+                "worst of |celerity error| vs √(g(d+H)) and height loss over 2 m"
+            }
             SweepCase::Regular => "worst height error at the gauges vs target H",
             SweepCase::Beach => "|run-up error| vs the run-up law",
         }
@@ -153,7 +156,10 @@ impl SweepCase {
     pub fn error(self, scene: &Scene, reference_dir: &Path) -> Result<f64, CaseError> {
         Ok(match self {
             SweepCase::DamBreak => cases::dam_break(scene, reference_dir)?.error,
-            SweepCase::Solitary => cases::solitary(scene, 4.0)?.celerity_error.abs(),
+            SweepCase::Solitary => {
+                let r = cases::solitary(scene, 4.0)?;
+                r.celerity_error.abs().max(r.height_loss.abs())
+            }
             SweepCase::Regular => cases::regular(scene, (7.0, 10.0), (7.0, 10.0))?
                 .height_error
                 .abs(),

@@ -297,7 +297,12 @@ fn sweep(out: &str, extra: &[&str]) -> (String, Vec<Vec<String>>) {
 /// The columns that must not depend on where a point ran: all but wall_s, pareto (from wall_s) and worker.
 fn results(rows: &[Vec<String>]) -> Vec<Vec<String>> {
     rows.iter()
-        .map(|r| [0, 1, 2, 3, 4, 5, 7, 9].iter().map(|&k| r[k].clone()).collect())
+        .map(|r| {
+            [0, 1, 2, 3, 4, 5, 7, 9]
+                .iter()
+                .map(|&k| r[k].clone())
+                .collect()
+        })
         .collect()
 }
 
@@ -322,7 +327,10 @@ fn sweep_over_two_workers_is_bit_identical_to_a_local_sweep_and_falls_back_witho
     assert!(said.contains("6 points over 2 workers (w1, w2)"), "{said}");
     assert_eq!(results(&spread), results(&local), "{said}");
     for w in ["w1", "w2"] {
-        assert!(spread.iter().any(|r| r[10] == w), "{w} ran no point: {said}");
+        assert!(
+            spread.iter().any(|r| r[10] == w),
+            "{w} ran no point: {said}"
+        );
     }
     assert!(
         spread.iter().all(|r| r[10] == "w1" || r[10] == "w2"),
