@@ -45,6 +45,7 @@ pub const VARIANTS: &[&str] = &[
     "no_density_diffusion",
     "fixed_dt",
     "verlet_skin_0.05",
+    "no_artificial_viscosity",
 ];
 
 /// The overrides of variant `name` for a scene at spacing `dx` with sound speed `c0` and `h/dx`.
@@ -72,6 +73,9 @@ pub fn variant(name: &str, dx: f64, c0: f64, h_over_dx: f64) -> Option<Variant> 
             0.2 * h_over_dx * dx / c0
         )],
         "verlet_skin_0.05" => s(&["sph.search_skin_over_h=0.05"]),
+        // Monaghan's α = 0.01 acts like ν ≈ α h c0 / 8 (1.25e-3 m²/s at h = 0.04 m, c0 = 25 m/s): enough to
+        // damp a 1.5 m wave by a few per cent per wavelength (2 ν k² T). δ-SPH alone keeps the density smooth.
+        "no_artificial_viscosity" => s(&["sph.artificial_viscosity_alpha=0.0"]),
         _ => return None,
     };
     let name = VARIANTS.iter().find(|v| **v == name).copied()?;
