@@ -554,6 +554,30 @@ pub fn sweep_cli(a: &SweepArgs, say: impl FnMut(&str)) -> Result<Vec<Point>, Str
     sweep_cli_with(a, &mut Local, say)
 }
 
+/// Mark the Pareto front of `points` and write them as `sweep.csv`, `sweep.json` and `sweep.svg` in `out`.
+fn write_outputs(
+    case: SweepCase,
+    points: &mut [Point],
+    out: &Path,
+) -> Result<(PathBuf, PathBuf, PathBuf), String> {
+    mark_pareto(points);
+    let (csv_path, json_path, svg_path) = outputs(out);
+    crate::run::write_atomic(&csv_path, csv(points).as_bytes()).map_err(|e| e.to_string())?;
+    crate::run::write_atomic(
+        &json_path,
+        &serde_json::to_vec_pretty(points).expect("points serialise"),
+    )
+    .map_err(|e| e.to_string())?;
+    let title = format!(
+        "{}: {} against wall time ({} threads)",
+        case.name(),
+        case.metric(),
+        rayon::current_num_threads()
+    );
+    chart(points, &title, &svg_path)?;
+    Ok((csv_path, json_path, svg_path))
+}
+
 /// [`sweep_cli`] with its points run by `runner`.
 pub fn sweep_cli_with(
     a: &SweepArgs,
@@ -583,22 +607,14 @@ pub fn sweep_cli_with(
         .iter()
         .flat_map(|v| dxs.iter().map(move |&dx| (dx, v.clone())))
         .collect();
-    let mut points = runner.run(case, a, &jobs, &mut |p| say(&point_line(p)))?;
-    mark_pareto(&mut points);
-    let (csv_path, json_path, svg_path) = outputs(&a.out);
-    crate::run::write_atomic(&csv_path, csv(&points).as_bytes()).map_err(|e| e.to_string())?;
-    crate::run::write_atomic(
-        &json_path,
-        &serde_json::to_vec_pretty(&points).expect("points serialise"),
-    )
-    .map_err(|e| e.to_string())?;
-    let title = format!(
-        "{}: {} against wall time ({} threads)",
-        case.name(),
-        case.metric(),
-        rayon::current_num_threads()
-    );
-    chart(&points, &title, &svg_path)?;
+    // The outputs are rewritten after every point, so a long sweep stopped part-way keeps what it measured.
+    let mut so_far: Vec<Point> = vec![];
+    let mut points = runner.run(case, a, &jobs, &mut |p| {
+        say(&point_line(p));
+        so_far.push(p.clone());
+        let _ = write_outputs(case, &mut so_far.clone(), &a.out);
+    })?;
+    let (csv_path, json_path, svg_path) = write_outputs(case, &mut points, &a.out)?;
     say(&format!(
         "wrote {}, {}, {}",
         csv_path.display(),
