@@ -17,6 +17,7 @@ pub mod bench;
 pub mod bus;
 pub mod cases;
 pub mod cosim;
+pub mod fuzzing;
 pub mod nnps_bench;
 pub mod record;
 pub mod run;

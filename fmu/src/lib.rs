@@ -13,6 +13,7 @@ pub mod description;
 pub mod ffi;
 pub mod fmi2;
 pub mod fmi3;
+pub mod fuzzing;
 pub mod layer;
 pub mod model;
 pub mod package;

@@ -159,6 +159,14 @@ impl Recorder {
         self.flush_if_due()
     }
 
+    /// How long until [`Recorder::flush_if_due`] would finish the chunk (`None`: it holds nothing). An idle
+    /// writer waits at most this long, so that a chunk is finished within [`FLUSH_INTERVAL`] of its first message
+    /// even when nothing more is written.
+    pub fn flush_due_in(&self) -> Option<Duration> {
+        self.dirty
+            .then(|| FLUSH_INTERVAL.saturating_sub(self.last_flush.elapsed()))
+    }
+
     /// Finish the chunk if it holds messages and [`FLUSH_INTERVAL`] has passed since the last one.
     pub fn flush_if_due(&mut self) -> Result<(), String> {
         if self.dirty && self.last_flush.elapsed() >= FLUSH_INTERVAL {
@@ -320,19 +328,106 @@ pub struct Recording {
 /// Read every message of an MCAP file in file order; a file cut short is read up to its last whole chunk.
 pub fn read(path: &Path) -> Result<Recording, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    read_bytes(&bytes).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Largest uncompressed chunk a recording may declare: over 1024 × its compressed size, or over 1 GiB, it is
+/// taken as damage (the MCAP reader would allocate what the chunk declares before decompressing).
+pub const MAX_CHUNK_EXPANSION: u64 = 1024;
+const MAX_CHUNK_BYTES: u64 = 1 << 30;
+
+/// The longest prefix of `bytes` whose chunks declare plausible sizes, and why it stops short, if it does.
+/// Records are walked as MCAP frames them (opcode u8, length u64 LE); a chunk's header is
+/// start u64, end u64, uncompressed size u64, crc u32, compression (u32 length + text), records length u64.
+fn plausible_prefix(bytes: &[u8]) -> (&[u8], Option<String>) {
+    let u64_at = |b: &[u8], i: usize| -> Option<u64> {
+        Some(u64::from_le_bytes(b.get(i..i + 8)?.try_into().ok()?))
+    };
+    let mut pos = 8usize.min(bytes.len());
+    while let Some(len) = u64_at(bytes, pos + 1) {
+        let Some(end) = usize::try_from(len)
+            .ok()
+            .and_then(|l| (pos + 9).checked_add(l))
+            .filter(|&e| e <= bytes.len())
+        else {
+            break; // cut short: the reader reports it
+        };
+        if bytes[pos] == 0x06 {
+            let body = &bytes[pos + 9..end];
+            let uncompressed = u64_at(body, 16).unwrap_or(u64::MAX);
+            let compressed = body.len() as u64;
+            if uncompressed > MAX_CHUNK_BYTES
+                || uncompressed > compressed.saturating_mul(MAX_CHUNK_EXPANSION).max(1 << 20)
+            {
+                return (
+                    &bytes[..pos],
+                    Some(format!(
+                        "a chunk at byte {pos} declares {uncompressed} bytes uncompressed from {compressed}: damaged"
+                    )),
+                );
+            }
+        }
+        pos = end;
+    }
+    (bytes, None)
+}
+
+/// The records of an MCAP file held in memory, chunks flattened (as `mcap::read::ChunkFlattener`, with a bound
+/// on every record's length).
+struct BoundedRecords<'a> {
+    buf: &'a [u8],
+    reader: mcap::sans_io::LinearReader,
+}
+
+impl<'a> Iterator for BoundedRecords<'a> {
+    type Item = Result<mcap::records::Record<'a>, mcap::McapError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        use mcap::sans_io::LinearReadEvent;
+        while let Some(event) = self.reader.next_event() {
+            match event {
+                Ok(LinearReadEvent::ReadRequest(need)) => {
+                    let n = need.min(self.buf.len());
+                    self.reader.insert(n).copy_from_slice(&self.buf[..n]);
+                    self.reader.notify_read(n);
+                    self.buf = &self.buf[n..];
+                }
+                Ok(LinearReadEvent::Record { data, opcode }) => {
+                    return Some(mcap::parse_record(opcode, data).map(|r| r.into_owned()))
+                }
+                Err(e) => return Some(Err(e)),
+            }
+        }
+        None
+    }
+}
+
+/// As [`read`], from the file's bytes. Never panics, whatever the bytes.
+pub fn read_bytes(bytes: &[u8]) -> Result<Recording, String> {
     let mut rec = Recording {
         scene: None,
         messages: Vec::new(),
         truncated: None,
     };
+    let (bytes, damaged) = plausible_prefix(bytes);
     let mut topics: BTreeMap<u16, String> = BTreeMap::new();
-    let reader = mcap::read::ChunkFlattener::new_with_options(
-        &bytes,
-        mcap::read::Options::IgnoreEndMagic.into(),
-    )
-    .map_err(|e| format!("{}: not an MCAP file: {e}", path.display()))?;
-    for r in reader {
+    // The records of the file with those of its chunks, every record's declared length bounded (a damaged
+    // length would otherwise be allocated before it is found to be short).
+    let limit = bytes
+        .len()
+        .saturating_mul(64)
+        .clamp(4 << 20, MAX_CHUNK_BYTES as usize);
+    let reader = BoundedRecords {
+        buf: bytes,
+        reader: mcap::sans_io::LinearReader::new_with_options(
+            mcap::sans_io::LinearReaderOptions::default()
+                .with_skip_end_magic(true)
+                .with_record_length_limit(limit),
+        ),
+    };
+    for (k, r) in reader.enumerate() {
         match r {
+            Err(e) if k == 0 => return Err(format!("not an MCAP file: {e}")),
             Ok(mcap::records::Record::Channel(c)) => {
                 topics.insert(c.id, c.topic.clone());
             }
@@ -367,7 +462,35 @@ pub fn read(path: &Path) -> Result<Recording, String> {
             }
         }
     }
+    if let Some(d) = damaged {
+        rec.truncated.get_or_insert(d);
+    }
     Ok(rec)
+}
+
+/// A recorded message decoded by its topic, as `replay --drive` reads it.
+#[derive(Clone, Debug)]
+pub enum Decoded {
+    Command(PaddleCmdMsg),
+    Rejected(RejectedMsg),
+    Event(ControlEvent),
+    Gauges(GaugesMsg),
+    Loads(WallLoadsMsg),
+    /// A topic `replay --drive` does not read (status, particles, another program's).
+    Other,
+}
+
+/// Decode one recorded message by its topic.
+pub fn decode(m: &Recorded) -> Result<Decoded, serde_json::Error> {
+    let d = &m.data;
+    Ok(match Topic::from_name(&m.topic) {
+        Some(Topic::PaddleCmd) => Decoded::Command(serde_json::from_slice(d)?),
+        Some(Topic::Rejected) => Decoded::Rejected(serde_json::from_slice(d)?),
+        Some(Topic::ControlEvents) => Decoded::Event(serde_json::from_slice(d)?),
+        Some(Topic::Gauges) => Decoded::Gauges(serde_json::from_slice(d)?),
+        Some(Topic::WallLoads) => Decoded::Loads(serde_json::from_slice(d)?),
+        _ => Decoded::Other,
+    })
 }
 
 /// What `replay --drive` found.
@@ -442,26 +565,22 @@ pub fn drive(path: &Path) -> Result<DriveReport, String> {
         )
     };
     for m in &rec.messages {
-        match Topic::from_name(&m.topic) {
-            Some(Topic::PaddleCmd) => {
-                let cmd: PaddleCmdMsg = serde_json::from_slice(&m.data).map_err(|e| bad(m, e))?;
+        match decode(m).map_err(|e| bad(m, e))? {
+            Decoded::Command(cmd) => {
                 report.commands += 1;
                 let _ = c.command(cmd.command());
             }
-            Some(Topic::Rejected) => {
-                let r: RejectedMsg = serde_json::from_slice(&m.data).map_err(|e| bad(m, e))?;
+            Decoded::Rejected(r) => {
                 report.rejected_before_component += 1;
                 c.count_rejection(&r.code, r.message);
             }
-            Some(Topic::ControlEvents) => {
-                let e: ControlEvent = serde_json::from_slice(&m.data).map_err(|e| bad(m, e))?;
+            Decoded::Event(e) => {
                 if e.action == "reset" {
                     report.resets += 1;
                     c.reset();
                 }
             }
-            Some(Topic::Gauges) => {
-                let g: GaugesMsg = serde_json::from_slice(&m.data).map_err(|e| bad(m, e))?;
+            Decoded::Gauges(g) => {
                 let o = advance(&mut c, g.t_s, &mut report);
                 report.outputs_compared += 1;
                 let mine = GaugesMsg::from_outputs(&g.id, &o);
@@ -480,8 +599,7 @@ pub fn drive(path: &Path) -> Result<DriveReport, String> {
                     note(&mut report, at(&a.name), a.value, b.value);
                 }
             }
-            Some(Topic::WallLoads) => {
-                let w: WallLoadsMsg = serde_json::from_slice(&m.data).map_err(|e| bad(m, e))?;
+            Decoded::Loads(w) => {
                 let o = advance(&mut c, w.t_s, &mut report);
                 report.outputs_compared += 1;
                 let mine = WallLoadsMsg::from_outputs(&w.id, &o);
@@ -497,7 +615,7 @@ pub fn drive(path: &Path) -> Result<DriveReport, String> {
                     );
                 }
             }
-            _ => {}
+            Decoded::Other => {}
         }
     }
     if report.mismatched_messages > 0 {
