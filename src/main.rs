@@ -50,6 +50,23 @@ enum Command {
         /// With --record: the particles as foxglove.PointCloud every this many seconds of simulated time.
         #[arg(long, value_name = "SECONDS")]
         record_particles: Option<f64>,
+        /// Write the run's state to FILE (atomically: FILE.tmp, then a rename) at output rows, as
+        /// --checkpoint-every and --stop-at say; `--resume FILE` continues it bit-identically.
+        #[arg(long, value_name = "FILE")]
+        checkpoint: Option<PathBuf>,
+        /// With --checkpoint: a checkpoint at the first output row at least SECONDS of simulated time after the
+        /// last one.
+        #[arg(long, value_name = "SECONDS", requires = "checkpoint")]
+        checkpoint_every: Option<f64>,
+        /// With --checkpoint: stop after the first output row at or after SECONDS of simulated time, writing
+        /// the checkpoint (exit code 0; series.csv.partial holds the rows so far, no series.csv or summary.json).
+        #[arg(long, value_name = "SECONDS", requires = "checkpoint")]
+        stop_at: Option<f64>,
+        /// Continue a run from a checkpoint written by --checkpoint: the same SCENE and --set overrides, the same
+        /// sphflume version. The finished series.csv is bit-identical to a run never stopped. A checkpoint of
+        /// another scene or version, or a damaged one, is refused with the reason (exit code 2).
+        #[arg(long, value_name = "FILE", conflicts_with = "record")]
+        resume: Option<PathBuf>,
     },
     /// Serve a scene as a zenoh co-simulation node: subscribes sphflume/@v1/<id>/paddle/cmd, publishes gauges,
     /// wall/loads and status, answers ctl/step|pause|resume|reset|state. Ends on SIGINT or SIGTERM.
@@ -73,9 +90,14 @@ enum Command {
         /// Endpoint to connect to (repeatable), e.g. tcp/127.0.0.1:7448.
         #[arg(long, value_name = "ENDPOINT")]
         connect: Vec<String>,
-        /// Allow --listen on a non-loopback address.
+        /// Allow --listen on a non-loopback address (also one named in --zenoh-config).
         #[arg(long)]
         allow_remote: bool,
+        /// A zenoh configuration file (JSON5) for a networked deployment: TLS, access control (README).
+        /// --listen / --connect replace its endpoints when given; its listen endpoints off loopback need
+        /// --allow-remote too.
+        #[arg(long, value_name = "FILE.json5")]
+        zenoh_config: Option<PathBuf>,
         /// Join zenoh's UDP multicast scouting (off by default).
         #[arg(long)]
         multicast: bool,
@@ -115,6 +137,9 @@ enum Command {
         allow_remote: bool,
         #[arg(long)]
         multicast: bool,
+        /// A zenoh configuration file (JSON5), as for serve.
+        #[arg(long, value_name = "FILE.json5")]
+        zenoh_config: Option<PathBuf>,
         /// Wait this long (s) for a subscriber of gauges before publishing.
         #[arg(long, default_value_t = 5.0)]
         wait: f64,
@@ -247,6 +272,7 @@ mod serve {
         pub listen: Vec<String>,
         pub connect: Vec<String>,
         pub allow_remote: bool,
+        pub zenoh_config: Option<PathBuf>,
         pub multicast: bool,
         pub interval: Option<f64>,
         pub start_paused: bool,
@@ -274,7 +300,7 @@ mod serve {
             "free" => Mode::Free,
             _ => Mode::Lockstep,
         };
-        let listen = if a.listen.is_empty() {
+        let listen = if a.listen.is_empty() && a.zenoh_config.is_none() {
             vec![DEFAULT_LISTEN.to_string()]
         } else {
             a.listen
@@ -287,6 +313,7 @@ mod serve {
                 connect: a.connect,
                 multicast: a.multicast,
                 allow_remote: a.allow_remote,
+                config_file: a.zenoh_config.clone(),
             },
             record: a.record.clone(),
             record_particles_s: a.record_particles,
@@ -304,7 +331,10 @@ mod serve {
             "sphflume serve: node {} ({}) on {}, keys sphflume/@v1/{}/...{}",
             a.id,
             mode.name(),
-            listen.join(", "),
+            match (listen.is_empty(), &a.zenoh_config) {
+                (true, Some(f)) => format!("the endpoints of {}", f.display()),
+                _ => listen.join(", "),
+            },
             a.id,
             a.record
                 .as_ref()
@@ -333,6 +363,7 @@ mod serve {
         connect: Vec<String>,
         allow_remote: bool,
         multicast: bool,
+        zenoh_config: Option<PathBuf>,
         wait: f64,
     ) -> ExitCode {
         let net = sphflume::bus::NetOptions {
@@ -340,6 +371,7 @@ mod serve {
             connect,
             multicast,
             allow_remote,
+            config_file: zenoh_config,
         };
         let wait = std::time::Duration::from_secs_f64(if wait.is_finite() {
             wait.clamp(0.0, 3600.0)
@@ -389,6 +421,7 @@ mod serve {
         _: Vec<String>,
         _: bool,
         _: bool,
+        _: Option<PathBuf>,
         _: f64,
     ) -> ExitCode {
         eprintln!("error: replay onto the bus: this sphflume was built without the `bus` feature (zenoh); --drive works without it");
@@ -407,6 +440,10 @@ fn main() -> ExitCode {
             quiet,
             record,
             record_particles,
+            checkpoint,
+            checkpoint_every,
+            stop_at,
+            resume,
         } => {
             let (scene, info) = match sphflume::record::load_scene(&scene, &set, None) {
                 Ok(s) => s,
@@ -414,6 +451,31 @@ fn main() -> ExitCode {
                     eprintln!("error: {e}");
                     return ExitCode::from(2);
                 }
+            };
+            let resume = match resume {
+                None => None,
+                Some(p) => match sphflume::run::Checkpoint::load(&p, &scene) {
+                    Ok(c) => Some((p, c)),
+                    Err(e) => {
+                        eprintln!("error: --resume {e}");
+                        return ExitCode::from(2);
+                    }
+                },
+            };
+            for (name, v) in [
+                ("--checkpoint-every", checkpoint_every),
+                ("--stop-at", stop_at),
+            ] {
+                if let Some(v) = v.filter(|v| !(v.is_finite() && *v >= 0.0)) {
+                    eprintln!("error: {name}: {v} s is not a time ≥ 0");
+                    return ExitCode::from(2);
+                }
+            }
+            let control = sphflume::run::RunControl {
+                checkpoint,
+                checkpoint_every_s: checkpoint_every,
+                stop_at_s: stop_at,
+                resume,
             };
             let mut recorder = match record.as_deref().map(|p| {
                 sphflume::record::Recorder::create(p, &info, "run", "batch", record_particles)
@@ -434,14 +496,28 @@ fn main() -> ExitCode {
             };
             let progress = !quiet && std::io::IsTerminal::is_terminal(&std::io::stderr());
             let result = pool.install(|| match recorder.as_mut() {
-                Some(r) => sphflume::run::run_scene_with(&scene, &out, progress, r),
-                None => sphflume::run::run_scene(&scene, &out, progress),
+                Some(r) => sphflume::run::run_scene_controlled(&scene, &out, progress, r, control),
+                None => {
+                    sphflume::run::run_scene_controlled(&scene, &out, progress, &mut (), control)
+                }
             });
             if let Some(p) = &record {
                 outln!("recording: {}", p.display());
             }
             match result {
-                Ok(s) => {
+                Ok(sphflume::run::RunEnd::Stopped { t_s, checkpoint }) => {
+                    outln!(
+                        "stopped after the row at t = {t_s} s; checkpoint: {} (continue with --resume {0}); rows so far: {}",
+                        checkpoint.display(),
+                        out.join("series.csv.partial").display()
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e @ sphflume::run::RunError::Checkpoint { .. }) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
+                }
+                Ok(sphflume::run::RunEnd::Finished(s)) => {
                     outln!(
                         "{}: {} particles ({} fluid), {} steps to t = {} s in {:.2} s on {} threads ({:.3e} particle-steps/s)",
                         scene.source.display(),
@@ -528,6 +604,7 @@ fn main() -> ExitCode {
             listen,
             connect,
             allow_remote,
+            zenoh_config,
             multicast,
             interval,
             start_paused,
@@ -542,6 +619,7 @@ fn main() -> ExitCode {
             listen,
             connect,
             allow_remote,
+            zenoh_config,
             multicast,
             interval,
             start_paused,
@@ -585,6 +663,7 @@ fn main() -> ExitCode {
             connect,
             allow_remote,
             multicast,
+            zenoh_config,
             wait,
             ..
         } => serve::republish(
@@ -595,6 +674,7 @@ fn main() -> ExitCode {
             connect,
             allow_remote,
             multicast,
+            zenoh_config,
             wait,
         ),
         Command::Bench(BenchCommand::Sph {
