@@ -248,6 +248,10 @@ impl Sim {
                 && !self.finished
                 && self.c.status().failure.is_none();
             let mut wait = self.status_every;
+            // An idle node still finishes its recording's chunk on time (a kill then loses at most FLUSH_INTERVAL).
+            if let Some(d) = self.recorder.as_ref().and_then(|r| r.flush_due_in()) {
+                wait = wait.min(d);
+            }
             if running {
                 let target = self.next_target();
                 let now = Instant::now();
