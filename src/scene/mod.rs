@@ -953,6 +953,19 @@ impl SceneFile {
             Some(c) => pos("sph.c0_m_s", c)?,
             None => pos("sph.expected_speed_m_s", 10.0 * v_max)?,
         };
+        // The Tait pressure B((ρ/ρ0)^γ − 1), B = ρ0 c0²/γ, must stay finite over the allowed densities (and the
+        // pressure gradient's p/ρ² with it): otherwise the initial state already holds infinities and NaNs.
+        let b = rho0 * c0 * c0 / gamma;
+        let p_max = b * s.density_bounds[1].powf(gamma);
+        if !(b.is_finite() && p_max.is_finite() && (p_max / (rho0 * rho0) * 1e6).is_finite()) {
+            return Err(bad(
+                "sph.c0_m_s",
+                format!(
+                    "c0 = {c0} m/s with γ = {gamma} and ρ0 = {rho0} kg/m³: the equation of state overflows \
+                     (B = ρ0 c0²/γ = {b:e} Pa, {p_max:e} Pa at the density bound)"
+                ),
+            ));
+        }
         let repulsion = match s.boundary {
             BoundaryMethod::MirrorParticles {
                 repulsion_m2_s2: Some(d),
