@@ -144,6 +144,17 @@ impl Flume {
                 }
             }
         }
+        // A flume that has not failed holds only finite values (its checks guarantee it): a snapshot that does
+        // not was damaged or made up, and would poison the neighbour search.
+        if s.failed.is_none()
+            && ![&s.x, &s.y, &s.vx, &s.vy, &s.rho, &s.p, &s.ref_x, &s.ref_y]
+                .iter()
+                .all(|v| v.iter().all(|x| x.is_finite()))
+        {
+            return Err(StateError::Inconsistent(
+                "a value is not finite in the state of a flume that has not failed",
+            ));
+        }
         if !(s.time_s.is_finite() && s.time_s >= 0.0) {
             return Err(StateError::Inconsistent(
                 "time is not a finite, non-negative number",

@@ -216,8 +216,9 @@ impl Grid {
             xmin,
             ymin,
             inv_cell,
-            nx: ((w * inv_cell) as usize + 1).max(1),
-            ny: ((h * inv_cell) as usize + 1).max(1),
+            // Capped: a degenerate extent (one side 1e300 m, the other ~0) must not overflow the cell count.
+            nx: ((w * inv_cell).min(max_cells) as usize).saturating_add(1),
+            ny: ((h * inv_cell).min(max_cells) as usize).saturating_add(1),
         }
     }
     pub fn cells(&self) -> usize {
