@@ -612,7 +612,7 @@ pub fn sweep_cli_with(
     let mut points = runner.run(case, a, &jobs, &mut |p| {
         say(&point_line(p));
         so_far.push(p.clone());
-        let _ = write_outputs(case, &mut so_far.clone(), &a.out);
+        let _ = write_outputs(case, &mut so_far, &a.out);
     })?;
     let (csv_path, json_path, svg_path) = write_outputs(case, &mut points, &a.out)?;
     say(&format!(

@@ -113,6 +113,8 @@ pub struct PairModel {
     r0: f64,
     /// Whether evolving boundary particles need a density rate (not when their pressure is extrapolated).
     boundary_continuity: bool,
+    /// Whether the pair loop has viscosity terms: a scene with α = 0 and ν = 0 gets one without them.
+    viscous: bool,
 }
 
 /// One pair's contribution to particle a.
@@ -155,6 +157,8 @@ impl PairModel {
             repulsion: params.repulsion_m2_s2,
             r0: params.dx_m,
             boundary_continuity: params.boundary.boundary_continuity(),
+            viscous: params.artificial_viscosity_alpha != 0.0
+                || params.kinematic_viscosity_m2_s != 0.0,
         }
     }
 
@@ -195,9 +199,7 @@ impl PairModel {
         n_boundary: usize,
     ) -> PairTerms {
         let k = self.kernel;
-        // A scene without viscosity (α = 0 and ν = 0) gets a pair loop without its terms.
-        let viscous = self.alpha != 0.0 || self.nu4 != 0.0;
-        match (self.kernel.kind(), viscous) {
+        match (self.kernel.kind(), self.viscous) {
             (KernelKind::CubicSpline, true) => {
                 row_sum::<true, _, _>(self, a, row, &state, n_boundary, &|r, ir| k.f_cubic(r, ir))
             }
