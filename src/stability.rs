@@ -164,7 +164,7 @@ pub fn paddle_signal_cell(scenes: &Path, blended: bool, scale: f64) -> Result<Ce
     };
     let setting = format!("amplitude × {scale}");
     let f = match crate::cases::sample(&scene, 0.005, scene.end_time_s) {
-        Ok((_, mut cols)) => cols.swap_remove(0),
+        Ok((_, mut cols, _)) => cols.swap_remove(0),
         Err(failure) => {
             return Ok(Cell {
                 axis,

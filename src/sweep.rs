@@ -143,7 +143,20 @@ impl SweepCase {
                     "probes=[{name=\"g2.0\",kind=\"surface_elevation\",x_m=2.35},{name=\"g2.7\",kind=\"surface_elevation\",x_m=3.05},{name=\"g3.5\",kind=\"surface_elevation\",x_m=3.85},{name=\"r4.0\",kind=\"surface_elevation\",x_m=4.35},{name=\"r4.35\",kind=\"surface_elevation\",x_m=4.7}]",
                 ]),
             ),
-            SweepCase::Beach => ("beach_runup_nonbreaking.toml", vec![]),
+            // The paddle 0.28 m from the back wall (room for the wall lines and the 0.066 m stroke at
+            // dx = 0.02 m) and everything else moved with it: 2 m of flat bed before the 1:19.85 toe, as in the
+            // scene; 0.28 m and the 8.4 m of water are whole numbers of every default spacing.
+            SweepCase::Beach => (
+                "beach_runup_nonbreaking.toml",
+                s(&[
+                    "tank.length_m=8.68",
+                    "paddle.x_rest_m=0.28",
+                    "fluid.0.x_m=0.28",
+                    "fluid.0.width_m=8.4",
+                    "beach.x_toe_m=2.28",
+                    "probes=[{name=\"runup\",kind=\"runup\"}]",
+                ]),
+            ),
         }
     }
     /// Default spacings (m): four, the particle count spanning 8× or more, each dividing the case's extents (a
@@ -153,21 +166,28 @@ impl SweepCase {
             SweepCase::DamBreak => vec![0.01, 0.005, 0.0025, 0.00125],
             SweepCase::Solitary => vec![0.02, 0.0125, 0.01, 0.00625],
             SweepCase::Regular => vec![0.05, 0.035, 0.025, 0.0175],
-            SweepCase::Beach => vec![0.01, 0.0071, 0.005, 0.0035],
+            SweepCase::Beach => vec![0.02, 0.014, 0.01, 0.007],
         }
     }
-    /// Run the case on `scene` and return its error.
-    pub fn error(self, scene: &Scene, reference_dir: &Path) -> Result<f64, CaseError> {
+    /// Run the case on `scene` and return its error and the time steps it took.
+    pub fn error(self, scene: &Scene, reference_dir: &Path) -> Result<(f64, u64), CaseError> {
         Ok(match self {
-            SweepCase::DamBreak => cases::dam_break(scene, reference_dir)?.error,
+            SweepCase::DamBreak => {
+                let r = cases::dam_break(scene, reference_dir)?;
+                (r.error, r.steps)
+            }
             SweepCase::Solitary => {
                 let r = cases::solitary(scene, 4.0)?;
-                r.celerity_error.abs().max(r.height_loss.abs())
+                (r.celerity_error.abs().max(r.height_loss.abs()), r.steps)
             }
-            SweepCase::Regular => cases::regular(scene, (7.0, 10.0), (7.0, 10.0))?
-                .height_error
-                .abs(),
-            SweepCase::Beach => cases::beach(scene, reference_dir)?.runup_error.abs(),
+            SweepCase::Regular => {
+                let r = cases::regular(scene, (7.0, 10.0), (7.0, 10.0))?;
+                (r.height_error.abs(), r.steps)
+            }
+            SweepCase::Beach => {
+                let r = cases::beach(scene, reference_dir)?;
+                (r.runup_error.abs(), r.steps)
+            }
         })
     }
 }
@@ -184,6 +204,8 @@ pub struct Point {
     pub per_scale: f64,
     pub particles: usize,
     pub wall_s: f64,
+    /// Time steps the run took (a cost that does not depend on the machine); none when the run failed.
+    pub steps: Option<u64>,
     /// The case's error (relative); NaN when the run failed.
     pub error: f64,
     /// "ok", or the typed failure the core reported.
@@ -248,9 +270,9 @@ pub fn point_from_text(
     let t0 = Instant::now();
     let r = case.error(&scene, reference_dir);
     let wall_s = t0.elapsed().as_secs_f64();
-    let (error, status) = match r {
-        Ok(e) => (e, "ok".to_string()),
-        Err(CaseError::Sim(e)) => (f64::NAN, e.to_string()),
+    let (error, steps, status) = match r {
+        Ok((e, steps)) => (e, Some(steps), "ok".to_string()),
+        Err(CaseError::Sim(e)) => (f64::NAN, None, e.to_string()),
         Err(e) => return Err(e.to_string()),
     };
     Ok(Point {
@@ -261,6 +283,7 @@ pub fn point_from_text(
         per_scale: length / dx,
         particles,
         wall_s,
+        steps,
         error,
         status,
         pareto: false,
@@ -286,11 +309,11 @@ pub fn mark_pareto(points: &mut [Point]) {
 /// `sweep.csv`: one row per point.
 pub fn csv(points: &[Point]) -> String {
     let mut s = String::from(
-        "case,variant,dx_m,scale,per_scale,particles,wall_s,error,pareto,status,worker\n",
+        "case,variant,dx_m,scale,per_scale,particles,wall_s,steps,error,pareto,status,worker\n",
     );
     for p in points {
         s += &format!(
-            "{},{},{},{},{},{},{:.3},{},{},\"{}\",{}\n",
+            "{},{},{},{},{},{},{:.3},{},{},{},\"{}\",{}\n",
             p.case,
             p.variant,
             p.dx_m,
@@ -298,6 +321,7 @@ pub fn csv(points: &[Point]) -> String {
             p.per_scale,
             p.particles,
             p.wall_s,
+            p.steps.map_or(String::new(), |n| n.to_string()),
             p.error,
             p.pareto,
             p.status.replace('"', "'"),
@@ -437,6 +461,7 @@ mod tests {
             per_scale: 20.0,
             particles: 1,
             wall_s: w,
+            steps: Some(1),
             error: e,
             status: "ok".into(),
             pareto: false,

@@ -326,6 +326,9 @@ pub struct PointResult {
     pub particles: u64,
     /// Wall time of the run on the worker (s).
     pub wall_s: f64,
+    /// Time steps the run took; absent when it failed (or from a worker older than this field).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steps: Option<u64>,
     /// The case's error (relative); null when the run failed.
     pub error: Option<f64>,
     /// `ok`, or the typed failure the core reported.

@@ -289,16 +289,17 @@ fn sweep(out: &str, extra: &[&str]) -> (String, Vec<Vec<String>>) {
     let head = rows.next().unwrap();
     assert_eq!(
         head.join(","),
-        "case,variant,dx_m,scale,per_scale,particles,wall_s,error,pareto,status,worker"
+        "case,variant,dx_m,scale,per_scale,particles,wall_s,steps,error,pareto,status,worker"
     );
     (stdout, rows.collect())
 }
 
-/// The columns that must not depend on where a point ran: all but wall_s, pareto (from wall_s) and worker.
+/// The columns that must not depend on where a point ran (steps included): all but wall_s, pareto (from wall_s)
+/// and worker.
 fn results(rows: &[Vec<String>]) -> Vec<Vec<String>> {
     rows.iter()
         .map(|r| {
-            [0, 1, 2, 3, 4, 5, 7, 9]
+            [0, 1, 2, 3, 4, 5, 7, 8, 10]
                 .iter()
                 .map(|&k| r[k].clone())
                 .collect()
@@ -311,7 +312,7 @@ fn sweep_over_two_workers_is_bit_identical_to_a_local_sweep_and_falls_back_witho
     let (w1, w2) = (worker("w1"), worker("w2"));
     let (_, local) = sweep("sweep-local", &[]);
     assert_eq!(local.len(), 6);
-    assert!(local.iter().all(|r| r[10] == "local"), "{local:?}");
+    assert!(local.iter().all(|r| r[11] == "local"), "{local:?}");
 
     let (said, spread) = sweep(
         "sweep-workers",
@@ -328,12 +329,12 @@ fn sweep_over_two_workers_is_bit_identical_to_a_local_sweep_and_falls_back_witho
     assert_eq!(results(&spread), results(&local), "{said}");
     for w in ["w1", "w2"] {
         assert!(
-            spread.iter().any(|r| r[10] == w),
+            spread.iter().any(|r| r[11] == w),
             "{w} ran no point: {said}"
         );
     }
     assert!(
-        spread.iter().all(|r| r[10] == "w1" || r[10] == "w2"),
+        spread.iter().all(|r| r[11] == "w1" || r[11] == "w2"),
         "{said}"
     );
     drop((w1, w2));
@@ -346,7 +347,7 @@ fn sweep_over_two_workers_is_bit_identical_to_a_local_sweep_and_falls_back_witho
     );
     assert!(said.contains("no worker found"), "{said}");
     assert_eq!(results(&fallback), results(&local));
-    assert!(fallback.iter().all(|r| r[10] == "local"));
+    assert!(fallback.iter().all(|r| r[11] == "local"));
 }
 
 #[test]

@@ -216,11 +216,13 @@ fn regular_run(dx: f64) -> cases::Regular {
     );
     let r = cases::regular(&scene, (7.0, 10.0), (10.5, 14.5)).unwrap_or_else(|e| panic!("{e}"));
     println!(
-        "regular d = 0.65 m, T = 1 s, H = 0.1 m, dx = {dx} m (H/dx = {:.0}): celerity {:.4} m/s vs linear {:.4} m/s ({:+.2} %); heights at 2.0/2.35/2.7/3.0/3.5 m: {:?} m (worst {:+.1} % of H); decay {:.2} % per wavelength (L = {:.3} m); second harmonic {:.5} m vs Stokes {:.5} m ({:+.0} %); sponge reflection Kr = {:.1} % (incident {:.4} m, reflected {:.4} m)",
+        "regular d = 0.65 m, T = 1 s, H = 0.1 m, dx = {dx} m (H/dx = {:.0}): celerity {:.4} m/s vs linear {:.4} m/s ({:+.2} %; {:+.2} % against Stokes third order's {:.4} m/s at the measured amplitude); heights at 2.0/2.35/2.7/3.0/3.5 m: {:?} m (worst {:+.1} % of H); decay {:.2} % per wavelength (L = {:.3} m); second harmonic {:.5} m vs Stokes {:.5} m ({:+.0} %); sponge reflection Kr = {:.1} % (incident {:.4} m, reflected {:.4} m)",
         0.1 / dx,
         r.celerity_m_s,
         r.celerity_theory_m_s,
         100.0 * r.celerity_error,
+        100.0 * r.celerity_error_stokes3,
+        r.celerity_stokes3_m_s,
         r.heights_m.iter().map(|x| (x * 1e4).round() / 1e4).collect::<Vec<_>>(),
         100.0 * r.height_error,
         100.0 * r.decay_per_wavelength,

@@ -75,9 +75,13 @@ struct Fixture {
 fn fixture() -> &'static Fixture {
     static F: OnceLock<Fixture> = OnceLock::new();
     F.get_or_init(|| {
-        let dir = std::env::temp_dir().join(format!("sphflume-fmi-fuzz-{}", std::process::id()));
+        // One directory for every run (a directory per process was left behind by each libFuzzer run); the
+        // scene goes in under a temporary name and is renamed, so that concurrent runs never read half a file.
+        let dir = std::env::temp_dir().join("sphflume-fmi-fuzz");
         std::fs::create_dir_all(&dir).expect("a temporary directory");
-        std::fs::write(dir.join(RESOURCE_SCENE), TINY_SCENE).expect("the fuzz scene is written");
+        let part = dir.join(format!("{RESOURCE_SCENE}.{}", std::process::id()));
+        std::fs::write(&part, TINY_SCENE).expect("the fuzz scene is written");
+        std::fs::rename(&part, dir.join(RESOURCE_SCENE)).expect("the fuzz scene is renamed");
         let token = crate::model::Model::new(&dir)
             .expect("the fuzz scene loads")
             .token;

@@ -331,6 +331,7 @@ impl Serving {
                 per_scale: p.per_scale,
                 particles: p.particles as u64,
                 wall_s: p.wall_s,
+                steps: p.steps,
                 error: p.error.is_finite().then_some(p.error),
                 status: p.status,
             });
@@ -713,6 +714,7 @@ fn point_of(case: SweepCase, r: &WorkReply, dx: f64, variant: &str) -> Result<Po
         per_scale: p.per_scale,
         particles: p.particles as usize,
         wall_s: p.wall_s,
+        steps: p.steps,
         error: p.error.unwrap_or(f64::NAN),
         status: p.status.clone(),
         pareto: false,

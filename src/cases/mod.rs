@@ -32,12 +32,12 @@ pub fn reference(reference_dir: &Path, rel: &str) -> Result<String, CaseError> {
     std::fs::read_to_string(&path).map_err(|source| CaseError::Reference { path, source })
 }
 
-/// Every probe sampled every `dt_out` to `t_end`: times and one column per probe.
+/// Every probe sampled every `dt_out` to `t_end`: times, one column per probe, and the steps taken.
 pub fn sample(
     scene: &Scene,
     dt_out: f64,
     t_end: f64,
-) -> Result<(Vec<f64>, Vec<Vec<f64>>), SimError> {
+) -> Result<(Vec<f64>, Vec<Vec<f64>>, u64), SimError> {
     let mut flume = scene.flume();
     let mut t = vec![];
     let mut cols = vec![vec![]; scene.probes.len()];
@@ -50,7 +50,7 @@ pub fn sample(
             c.push(v);
         }
     }
-    Ok((t, cols))
+    Ok((t, cols, flume.stats().steps))
 }
 
 /// `(T, Z)` points of a Martin & Moyce table. The n² = 1 file lists up to three transcriptions of T per Z:
@@ -84,6 +84,8 @@ pub struct DamBreak {
     pub shift: f64,
     pub error: f64,
     pub unshifted: f64,
+    /// Time steps the run took (the sweep's cost column beside wall time).
+    pub steps: u64,
 }
 
 /// Run a dam-break scene (column of width a, height n² a) and compare its surge front with Martin & Moyce:
@@ -136,6 +138,7 @@ pub fn dam_break_sampled(
         shift,
         error,
         unshifted,
+        steps: flume.stats().steps,
     })
 }
 
@@ -155,6 +158,7 @@ pub struct Solitary {
     /// Simulated crest position minus theory's at `profile_time_s` (m).
     pub crest_offset_m: f64,
     pub profile_time_s: f64,
+    pub steps: u64,
 }
 
 /// A Goring solitary wave of height H in depth d (from the scene's paddle motion and still level) with its
@@ -245,6 +249,7 @@ pub fn solitary(scene: &Scene, profile_time_s: f64) -> Result<Solitary, CaseErro
         profile_rms: (se / m.max(1) as f64).sqrt() / h,
         crest_offset_m: xc - xc_theory,
         profile_time_s,
+        steps: flume.stats().steps,
     })
 }
 
@@ -252,8 +257,12 @@ pub fn solitary(scene: &Scene, profile_time_s: f64) -> Result<Solitary, CaseErro
 #[derive(Clone, Debug)]
 pub struct Regular {
     pub celerity_m_s: f64,
+    /// Linear dispersion's celerity, and the relative error against it (the target).
     pub celerity_theory_m_s: f64,
     pub celerity_error: f64,
+    /// Stokes third order's celerity at the measured amplitude, and the error against it (reported only).
+    pub celerity_stokes3_m_s: f64,
+    pub celerity_error_stokes3: f64,
     /// Mean zero-crossing height at each incident gauge (m), and the worst relative error against the target.
     pub heights_m: Vec<f64>,
     pub height_error: f64,
@@ -268,6 +277,7 @@ pub struct Regular {
     pub reflection: f64,
     pub incident_m: f64,
     pub reflected_m: f64,
+    pub steps: u64,
 }
 
 /// Regular waves from a `regular_biesel` paddle. The probes are the incident gauges (at least two, the first
@@ -303,7 +313,7 @@ pub fn regular(
     let k = dispersion_k(omega, d, G);
     let wavelength = 2.0 * std::f64::consts::PI / k;
     let t_end = incident_window_s.1.max(reflection_window_s.1);
-    let (t, cols) = sample(scene, 0.01, t_end)?;
+    let (t, cols, steps) = sample(scene, 0.01, t_end)?;
     let xs: Vec<f64> = scene
         .probes
         .iter()
@@ -345,6 +355,13 @@ pub fn regular(
         .map(|(x, hh)| (x - mx) * (hh.max(1e-12).ln() - my))
         .sum::<f64>()
         / xs[..n_inc].iter().map(|x| (x - mx).powi(2)).sum::<f64>();
+    // Stokes third order (e.g. Dean & Dalrymple 1991; ω² carries twice this factor): a wave of amplitude a runs faster than linear theory
+    // by (ka)²(9 − 8 cosh² kd + 8 cosh⁴ kd)/(16 sinh⁴ kd), about (ka)²/2 in deep water; a from the mean measured
+    // height. Reported beside the linear target, which the tests assert.
+    let a_measured = heights.iter().sum::<f64>() / (2.0 * nf);
+    let (ch2, sh4) = ((k * d).cosh().powi(2), (k * d).sinh().powi(4));
+    let c_stokes3 = c_theory
+        * (1.0 + (k * a_measured).powi(2) * (9.0 - 8.0 * ch2 + 8.0 * ch2 * ch2) / (16.0 * sh4));
     let sigma = (k * d).tanh();
     let a2_stokes = k * h * h / 16.0 * (3.0 - sigma * sigma) / sigma.powi(3);
     let a2 = inc.iter().map(|z| cabs(z[1])).sum::<f64>() / nf;
@@ -356,6 +373,8 @@ pub fn regular(
         celerity_m_s: c,
         celerity_theory_m_s: c_theory,
         celerity_error: (c - c_theory) / c_theory,
+        celerity_stokes3_m_s: c_stokes3,
+        celerity_error_stokes3: (c - c_stokes3) / c_stokes3,
         heights_m: heights,
         height_error,
         decay_per_wavelength: 1.0 - (slope * wavelength).exp(),
@@ -366,6 +385,7 @@ pub fn regular(
         reflection: a_r / a_i,
         incident_m: a_i,
         reflected_m: a_r,
+        steps,
     })
 }
 
@@ -376,7 +396,7 @@ pub fn max_runup(scene: &Scene, dt_out: f64) -> Result<(f64, f64), CaseError> {
         .iter()
         .position(|p| p.kind_name() == "runup")
         .ok_or_else(|| CaseError::Setup("a runup probe is needed".into()))?;
-    let (t, cols) = sample(scene, dt_out, scene.end_time_s)?;
+    let (t, cols, _) = sample(scene, dt_out, scene.end_time_s)?;
     let (j, r) = cols[i]
         .iter()
         .enumerate()
@@ -410,6 +430,7 @@ pub struct Beach {
     pub t_lab0_s: f64,
     /// (τ, RMS of η/d, points) per laboratory profile.
     pub profiles: Vec<(u32, f64, usize)>,
+    pub steps: u64,
 }
 
 /// The non-breaking solitary wave on the plane beach: maximum run-up against the run-up law
@@ -493,5 +514,6 @@ pub fn beach(scene: &Scene, reference_dir: &Path) -> Result<Beach, CaseError> {
         runup_error: (rmax / d - law) / law,
         t_lab0_s: t_lab0,
         profiles,
+        steps: flume.stats().steps,
     })
 }
