@@ -96,23 +96,8 @@ enum Command {
         /// With --record: the particles as foxglove.PointCloud every this many seconds of simulated time.
         #[arg(long, value_name = "SECONDS")]
         record_particles: Option<f64>,
-        /// Endpoint to listen on (repeatable). Default tcp/127.0.0.1:7447. Off loopback needs --allow-remote.
-        #[arg(long, value_name = "ENDPOINT")]
-        listen: Vec<String>,
-        /// Endpoint to connect to (repeatable), e.g. tcp/127.0.0.1:7448.
-        #[arg(long, value_name = "ENDPOINT")]
-        connect: Vec<String>,
-        /// Allow --listen on a non-loopback address (also one named in --zenoh-config).
-        #[arg(long)]
-        allow_remote: bool,
-        /// A zenoh configuration file (JSON5) for a networked deployment: TLS, access control (README).
-        /// --listen / --connect replace its endpoints when given; its listen endpoints off loopback need
-        /// --allow-remote too.
-        #[arg(long, value_name = "FILE.json5")]
-        zenoh_config: Option<PathBuf>,
-        /// Join zenoh's UDP multicast scouting (off by default).
-        #[arg(long)]
-        multicast: bool,
+        #[command(flatten)]
+        net: NetArgs,
         /// Publication interval (s); default the scene's run.output_interval_s.
         #[arg(long, value_name = "SECONDS")]
         interval: Option<f64>,
@@ -139,19 +124,8 @@ enum Command {
         /// Publish under this node id (default: the recorded one).
         #[arg(long)]
         id: Option<String>,
-        /// Endpoint to listen on (repeatable); default none.
-        #[arg(long, value_name = "ENDPOINT")]
-        listen: Vec<String>,
-        /// Endpoint to connect to (repeatable).
-        #[arg(long, value_name = "ENDPOINT")]
-        connect: Vec<String>,
-        #[arg(long)]
-        allow_remote: bool,
-        #[arg(long)]
-        multicast: bool,
-        /// A zenoh configuration file (JSON5), as for serve.
-        #[arg(long, value_name = "FILE.json5")]
-        zenoh_config: Option<PathBuf>,
+        #[command(flatten)]
+        net: NetArgs,
         /// Wait this long (s) for a subscriber of gauges before publishing.
         #[arg(long, default_value_t = 5.0)]
         wait: f64,
@@ -227,18 +201,8 @@ enum Command {
         /// Threads per run (default: all cores). Results are bit-identical at any count.
         #[arg(long)]
         threads: Option<usize>,
-        /// Endpoint to listen on (repeatable). Default tcp/127.0.0.1:7460. Off loopback needs --allow-remote.
-        #[arg(long, value_name = "ENDPOINT")]
-        listen: Vec<String>,
-        /// Endpoint to connect to (repeatable), e.g. another worker's.
-        #[arg(long, value_name = "ENDPOINT")]
-        connect: Vec<String>,
-        /// Allow --listen on a non-loopback address.
-        #[arg(long)]
-        allow_remote: bool,
-        /// Join zenoh's UDP multicast scouting (off by default).
-        #[arg(long)]
-        multicast: bool,
+        #[command(flatten)]
+        net: NetArgs,
         /// The validation cases' reference data on this machine (a sweep point's error is measured against
         /// them; scenes arrive with the request).
         #[arg(long, default_value = "../shared/reference")]
@@ -319,6 +283,30 @@ enum ChartCommand {
     },
 }
 
+/// The zenoh options of `serve`, `replay` and `worker` (one definition, so that they read and default alike).
+#[derive(clap::Args, Clone, Debug)]
+#[cfg_attr(not(feature = "bus"), allow(dead_code))]
+struct NetArgs {
+    /// Endpoint to listen on (repeatable). Default: serve tcp/127.0.0.1:7447, worker tcp/127.0.0.1:7460,
+    /// replay none (and none when --zenoh-config is given). Off loopback needs --allow-remote.
+    #[arg(long, value_name = "ENDPOINT")]
+    listen: Vec<String>,
+    /// Endpoint to connect to (repeatable), e.g. tcp/127.0.0.1:7448.
+    #[arg(long, value_name = "ENDPOINT")]
+    connect: Vec<String>,
+    /// Allow --listen on a non-loopback address (also one named in --zenoh-config).
+    #[arg(long)]
+    allow_remote: bool,
+    /// A zenoh configuration file (JSON5) for a networked deployment: TLS, access control (README).
+    /// --listen / --connect replace its endpoints when given; its listen endpoints off loopback need
+    /// --allow-remote too.
+    #[arg(long, value_name = "FILE.json5")]
+    zenoh_config: Option<PathBuf>,
+    /// Join zenoh's UDP multicast scouting (off by default).
+    #[arg(long)]
+    multicast: bool,
+}
+
 /// `serve` and `replay` onto the bus: only with the `bus` feature.
 mod serve {
     use super::*;
@@ -331,11 +319,7 @@ mod serve {
         pub mode: String,
         pub record: Option<PathBuf>,
         pub record_particles: Option<f64>,
-        pub listen: Vec<String>,
-        pub connect: Vec<String>,
-        pub allow_remote: bool,
-        pub zenoh_config: Option<PathBuf>,
-        pub multicast: bool,
+        pub net: NetArgs,
         pub interval: Option<f64>,
         pub start_paused: bool,
         pub threads: Option<usize>,
@@ -344,7 +328,7 @@ mod serve {
 
     #[cfg(feature = "bus")]
     pub fn serve(a: ServeArgs) -> ExitCode {
-        use sphflume::bus::{NetOptions, Node, NodeOptions, DEFAULT_LISTEN};
+        use sphflume::bus::{Node, NodeOptions, DEFAULT_LISTEN};
         use sphflume::wire::Mode;
         let (scene, info) = match sphflume::record::load_scene(&a.scene, &a.set, a.interval) {
             Ok(s) => s,
@@ -362,21 +346,12 @@ mod serve {
             "free" => Mode::Free,
             _ => Mode::Lockstep,
         };
-        let listen = if a.listen.is_empty() && a.zenoh_config.is_none() {
-            vec![DEFAULT_LISTEN.to_string()]
-        } else {
-            a.listen
-        };
+        let net = a.net.options(Some(DEFAULT_LISTEN));
+        let listen = net.listen.clone();
         let opts = NodeOptions {
             id: a.id.clone(),
             mode,
-            net: NetOptions {
-                listen: listen.clone(),
-                connect: a.connect,
-                multicast: a.multicast,
-                allow_remote: a.allow_remote,
-                config_file: a.zenoh_config.clone(),
-            },
+            net,
             record: a.record.clone(),
             record_particles_s: a.record_particles,
             start_paused: a.start_paused,
@@ -393,7 +368,7 @@ mod serve {
             "sphflume serve: node {} ({}) on {}, keys sphflume/@v1/{}/...{}",
             a.id,
             mode.name(),
-            match (listen.is_empty(), &a.zenoh_config) {
+            match (listen.is_empty(), &a.net.zenoh_config) {
                 (true, Some(f)) => format!("the endpoints of {}", f.display()),
                 _ => listen.join(", "),
             },
@@ -416,25 +391,34 @@ mod serve {
     }
 
     #[cfg(feature = "bus")]
-    #[allow(clippy::too_many_arguments)]
+    impl NetArgs {
+        /// The session's options; `default_listen` applies when neither --listen nor --zenoh-config is given.
+        fn options(&self, default_listen: Option<&str>) -> sphflume::bus::NetOptions {
+            let listen = match default_listen {
+                Some(d) if self.listen.is_empty() && self.zenoh_config.is_none() => {
+                    vec![d.to_string()]
+                }
+                _ => self.listen.clone(),
+            };
+            sphflume::bus::NetOptions {
+                listen,
+                connect: self.connect.clone(),
+                multicast: self.multicast,
+                allow_remote: self.allow_remote,
+                config_file: self.zenoh_config.clone(),
+            }
+        }
+    }
+
+    #[cfg(feature = "bus")]
     pub fn republish(
         file: PathBuf,
         speed: f64,
         id: Option<String>,
-        listen: Vec<String>,
-        connect: Vec<String>,
-        allow_remote: bool,
-        multicast: bool,
-        zenoh_config: Option<PathBuf>,
+        net: NetArgs,
         wait: f64,
     ) -> ExitCode {
-        let net = sphflume::bus::NetOptions {
-            listen,
-            connect,
-            multicast,
-            allow_remote,
-            config_file: zenoh_config,
-        };
+        let net = net.options(None);
         let wait = std::time::Duration::from_secs_f64(if wait.is_finite() {
             wait.clamp(0.0, 3600.0)
         } else {
@@ -472,10 +456,7 @@ mod serve {
     pub struct WorkerArgs {
         pub id: String,
         pub threads: Option<usize>,
-        pub listen: Vec<String>,
-        pub connect: Vec<String>,
-        pub allow_remote: bool,
-        pub multicast: bool,
+        pub net: NetArgs,
         pub reference: PathBuf,
     }
 
@@ -485,23 +466,14 @@ mod serve {
 
     #[cfg(feature = "bus")]
     pub fn worker(a: WorkerArgs) -> ExitCode {
-        use sphflume::bus::{NetOptions, Worker, WorkerOptions};
-        let listen = if a.listen.is_empty() {
-            vec![WORKER_LISTEN.to_string()]
-        } else {
-            a.listen
-        };
+        use sphflume::bus::{Worker, WorkerOptions};
+        let net = a.net.options(Some(WORKER_LISTEN));
+        let listen = net.listen.clone();
         let (id, id_log) = (a.id.clone(), a.id.clone());
         let w = Worker::start(
             WorkerOptions {
                 id: a.id,
-                net: NetOptions {
-                    listen: listen.clone(),
-                    connect: a.connect,
-                    multicast: a.multicast,
-                    allow_remote: a.allow_remote,
-                    config_file: None,
-                },
+                net,
                 reference_dir: a.reference,
                 threads: a.threads,
             },
@@ -581,18 +553,7 @@ mod serve {
     }
 
     #[cfg(not(feature = "bus"))]
-    #[allow(clippy::too_many_arguments)]
-    pub fn republish(
-        _: PathBuf,
-        _: f64,
-        _: Option<String>,
-        _: Vec<String>,
-        _: Vec<String>,
-        _: bool,
-        _: bool,
-        _: Option<PathBuf>,
-        _: f64,
-    ) -> ExitCode {
+    pub fn republish(_: PathBuf, _: f64, _: Option<String>, _: NetArgs, _: f64) -> ExitCode {
         eprintln!("error: replay onto the bus: this sphflume was built without the `bus` feature (zenoh); --drive works without it");
         ExitCode::from(2)
     }
@@ -796,11 +757,7 @@ fn main() -> ExitCode {
             mode,
             record,
             record_particles,
-            listen,
-            connect,
-            allow_remote,
-            zenoh_config,
-            multicast,
+            net,
             interval,
             start_paused,
             threads,
@@ -811,11 +768,7 @@ fn main() -> ExitCode {
             mode,
             record,
             record_particles,
-            listen,
-            connect,
-            allow_remote,
-            zenoh_config,
-            multicast,
+            net,
             interval,
             start_paused,
             threads,
@@ -824,18 +777,12 @@ fn main() -> ExitCode {
         Command::Worker {
             id,
             threads,
-            listen,
-            connect,
-            allow_remote,
-            multicast,
+            net,
             reference,
         } => serve::worker(serve::WorkerArgs {
             id,
             threads,
-            listen,
-            connect,
-            allow_remote,
-            multicast,
+            net,
             reference,
         }),
         Command::Replay {
@@ -871,24 +818,10 @@ fn main() -> ExitCode {
             drive: false,
             speed,
             id,
-            listen,
-            connect,
-            allow_remote,
-            multicast,
-            zenoh_config,
+            net,
             wait,
             ..
-        } => serve::republish(
-            file,
-            speed,
-            id,
-            listen,
-            connect,
-            allow_remote,
-            multicast,
-            zenoh_config,
-            wait,
-        ),
+        } => serve::republish(file, speed, id, net, wait),
         Command::Bench(BenchCommand::Sph {
             scene,
             particles,
