@@ -12,11 +12,15 @@ shift || true
 TARGETS=("${@:-scene wire replay fmi}")
 # shellcheck disable=SC2206
 TARGETS=(${TARGETS[*]})
-cargo +nightly fuzz build
 for t in "${TARGETS[@]}"; do
+  # The FMI target steps a flume: with trace-compares instrumentation its pair loop ran at 91 sequences/s,
+  # dominated by __sanitizer_cov_trace_*cmp*; without it (its own target dir) ASan and edge coverage remain.
+  build=()
+  [ "$t" = fmi ] && build=(--no-trace-compares --target-dir fuzz/target-fmi)
   mkdir -p "fuzz/corpus-work/$t"
+  cargo +nightly fuzz build "${build[@]}" "$t"
   start=$(date +%s)
-  cargo +nightly fuzz run "$t" "fuzz/corpus-work/$t" "fuzz/corpus/$t" -- \
+  cargo +nightly fuzz run "${build[@]}" "$t" "fuzz/corpus-work/$t" "fuzz/corpus/$t" -- \
     -runs="$RUNS" -max_len=65536 -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 \
     > "fuzz/corpus-work/$t.log" 2>&1 || { tail -40 "fuzz/corpus-work/$t.log"; exit 1; }
   end=$(date +%s)
