@@ -64,7 +64,11 @@ pub fn variant(name: &str, dx: f64, c0: f64, h_over_dx: f64) -> Option<Variant> 
             "sph.h_over_dx=2.0",
             "sph.boundary={method=\"mirror_particles\",layers=4}",
         ]),
-        "dynamic_boundary" => s(&["sph.boundary={method=\"dynamic_boundary\",layers=3}"]),
+        // Enough wall lines for the scene's kernel support 2h (3 at the cubic spline's 1.3 dx, 4 at 2 dx).
+        "dynamic_boundary" => vec![format!(
+            "sph.boundary={{method=\"dynamic_boundary\",layers={}}}",
+            ((2.0 * h_over_dx - 1e-9).ceil() as usize).max(3)
+        )],
         "free_surface_off" => s(&["sph.free_surface={method=\"off\"}"]),
         "no_density_diffusion" => s(&["sph.density_diffusion={method=\"none\"}"]),
         // The seed's constant step, at the acoustic limit of the default CFL 0.2: dt = 0.2 h / c0.
@@ -263,10 +267,28 @@ pub fn point_from_text(
         )
     })?;
     sets.extend(v.sets.iter().cloned());
-    let scene = Scene::from_text(path, text, &sets)
-        .map_err(|e| format!("{variant_name} at dx = {dx}: {e}"))?;
+    let (scale, length) = crate::accuracy::resolution_scale(&base);
+    // A variant this case's scene refuses is a row of the sweep (its reason in `status`), not the sweep's end.
+    let scene = match Scene::from_text(path, text, &sets) {
+        Ok(s) => s,
+        Err(e) => {
+            return Ok(Point {
+                case: case.name(),
+                variant: v.name,
+                dx_m: dx,
+                scale,
+                per_scale: length / dx,
+                particles: 0,
+                wall_s: 0.0,
+                steps: None,
+                error: f64::NAN,
+                status: format!("refused: {e}"),
+                pareto: false,
+                worker: "local".into(),
+            })
+        }
+    };
     let particles = crate::sph::Particles::layout(&scene.geometry, &scene.params).len();
-    let (scale, length) = crate::accuracy::resolution_scale(&scene);
     let t0 = Instant::now();
     let r = case.error(&scene, reference_dir);
     let wall_s = t0.elapsed().as_secs_f64();
@@ -467,6 +489,19 @@ mod tests {
             pareto: false,
             worker: "local".into(),
         }
+    }
+
+    #[test]
+    fn dynamic_boundary_variant_covers_the_scene_kernel_support() {
+        let layers = |h_over_dx| {
+            variant("dynamic_boundary", 0.02, 25.0, h_over_dx)
+                .unwrap()
+                .sets[0]
+                .clone()
+        };
+        assert!(layers(1.3).contains("layers=3"), "{}", layers(1.3));
+        assert!(layers(2.0).contains("layers=4"), "{}", layers(2.0));
+        assert!(layers(2.2).contains("layers=5"), "{}", layers(2.2));
     }
 
     #[test]
