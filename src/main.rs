@@ -712,9 +712,11 @@ fn main() -> ExitCode {
                 );
                 outln!("  boundary {:?}", p.boundary);
                 outln!(
-                    "  density diffusion {:?}, free surface {:?}",
+                    "  density diffusion {:?}, free surface {:?}, artificial viscosity α = {}, viscosity ν = {} m²/s",
                     p.density_diffusion,
-                    p.free_surface
+                    p.free_surface,
+                    p.artificial_viscosity_alpha,
+                    p.kinematic_viscosity_m2_s
                 );
                 outln!(
                     "  time step {:?}, end {} s, output every {} s",

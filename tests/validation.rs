@@ -145,11 +145,12 @@ fn still_water_bed_pressure_is_rho_g_h_and_particles_stay_still() {
 /// (the scene's kernel; the cubic spline at h = 1.3 dx lost 13.5 % of the crest between 1.5 and 2.5 m):
 /// celerity between the gauges at 1.5 and 3.5 m against √(g(d + H)) within 1 %; height loss between them under
 /// 3 %; the profile at t = 4 s against Boussinesq (shape, crest aligned; RMS stated, no tolerance given).
-/// Measured (2026-12-13): celerity −0.57 % (met), height loss 6.4 % over 2 m (missed), profile RMS 3.7 % of H,
-/// crest 4 mm behind theory's position at 4 s. About 8 min on 2 cores, so not in CI.
+/// Measured (2026-12-13) with the scene's α = 0: celerity +0.55 % (met), height loss 3.75 % over 2 m (missed),
+/// profile RMS 2.4 % of H, crest 23 mm ahead of theory's position at 4 s (with α = 0.01: −0.57 %, 6.4 %, 3.7 %,
+/// 4 mm behind). About 9 min on 2 cores, so not in CI.
 /// Run: `cargo test --test validation -- --ignored solitary --nocapture`.
 #[test]
-#[ignore = "height-loss target missed (6.4 % over 2 m against < 3 %); celerity met (−0.57 %); about 8 min"]
+#[ignore = "height-loss target missed (3.75 % over 2 m against < 3 %); celerity met (+0.55 %); about 9 min"]
 fn solitary_wave_celerity_height_and_profile() {
     let scene = shipped(
         "solitary_zheng2012.toml",
@@ -264,12 +265,14 @@ fn sponge_reflects_under_10_percent_of_the_regular_wave() {
     );
 }
 
-/// The regular wave's own targets at H/dx = 5. Measured (2026-12-13, Wendland C2 h = 2 dx): celerity +3.35 %
-/// (missed, ±2 %), height 0.0895 m at 2 m falling to 0.0844 m at 3.5 m (worst −15.6 %, missed, ±5 %; 6.0 % lost
-/// per wavelength, guard 2 % missed), second harmonic −22 % of Stokes (within ±25 %). With the cubic spline at
-/// h = 1.3 dx: +5.4 %, −38 %, 16.5 % per wavelength, −54 %. See the H/dx = 10 and 20 guards.
+/// The regular wave's own targets at H/dx = 5. Measured (2026-12-13, Wendland C2 h = 2 dx, the scene's α = 0):
+/// celerity +2.87 % (missed, ±2 %; Stokes third order at the measured amplitude runs about 1.8 % faster than
+/// linear, printed beside it), height 0.0935 m at 2 m falling to 0.0911 m at 3.5 m (worst −8.9 %, missed, ±5 %;
+/// 2.67 % lost per wavelength, guard 2 % missed), second harmonic −11 % of Stokes (within ±25 %). With α = 0.01:
+/// +3.35 %, −15.6 %, 6.0 % per wavelength, −22 %; with the cubic spline at h = 1.3 dx and α = 0.01: +5.4 %,
+/// −38 %, 16.5 % per wavelength, −54 %. See the H/dx = 10 and 20 guards.
 #[test]
-#[ignore = "targets missed at H/dx = 5 (celerity +3.4 %, height −15.6 %, decay 6.0 %/L); about 12 min"]
+#[ignore = "targets missed at H/dx = 5 (celerity +2.9 %, height −8.9 %, decay 2.7 %/L); about 7 min"]
 fn regular_waves_celerity_height_harmonics_and_decay() {
     let r = regular_h_over_dx_5();
     let mut missed = vec![];
