@@ -394,7 +394,8 @@ fn breaking_beach_case_runs_to_the_end_and_reports_its_runup() {
 /// run-up against the run-up law within 5 %; profiles at τ = 30 … 70 against Synolakis's laboratory profiles
 /// (RMS of η/d stated). H is 0.8 dx here: a coarse test of a fine case. Measured (2026-12-13, 85 min beside other
 /// jobs): R/d 0.0286 against the law's 0.0861 (−66.8 %, missed); profile RMS η/d 0.007–0.021 at τ = 30 … 70, as
-/// large as H/d = 0.0185. The beach sweep (docs/sweep_beach) shows the error does not fall from dx = 0.02 m to 0.005 m.
+/// large as H/d = 0.0185. The beach sweep (docs/sweep_beach: 35 / 36 / 51 / 61 % at dx = 0.02 … 0.007 m) shows the
+/// error growing as dx falls: the wave needs dx ≈ 0.001 m.
 /// Run: `cargo test --test validation -- --ignored nonbreaking --nocapture`.
 #[test]
 #[ignore = "target missed at the scene's dx = 0.005 m (R/d −66.8 % off the law; H is 0.8 dx); about 45 min on 2 cores"]
