@@ -8,6 +8,7 @@ pub mod config;
 pub mod keys;
 pub mod node;
 pub mod replay;
+mod service;
 pub mod workers;
 
 pub use client::Client;

@@ -22,7 +22,7 @@ use crate::wire::{
 };
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::mpsc::{self, RecvTimeoutError, SyncSender, TrySendError};
+use std::sync::mpsc::{self, RecvTimeoutError, TrySendError};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 use zenoh::Wait;
@@ -56,8 +56,7 @@ enum Inbound {
 
 /// A running node; [`Node::stop`] ends it and finishes its recording.
 pub struct Node {
-    tx: SyncSender<Inbound>,
-    thread: Option<std::thread::JoinHandle<Result<(), String>>>,
+    service: super::service::ServiceThread<Inbound>,
 }
 
 struct Sim {
@@ -205,28 +204,18 @@ impl Node {
             })
             .map_err(|e| format!("cannot start the simulation thread: {e}"))?;
         Ok(Node {
-            tx,
-            thread: Some(thread),
+            service: super::service::ServiceThread::new(
+                tx,
+                thread,
+                || Inbound::Shutdown,
+                "simulation",
+            ),
         })
     }
 
     /// End the node: publish a last status, finish the recording, close the session.
-    pub fn stop(mut self) -> Result<(), String> {
-        let _ = self.tx.send(Inbound::Shutdown);
-        match self.thread.take().map(|t| t.join()) {
-            Some(Ok(r)) => r,
-            Some(Err(_)) => Err("the simulation thread panicked".into()),
-            None => Ok(()),
-        }
-    }
-}
-
-impl Drop for Node {
-    fn drop(&mut self) {
-        if let Some(t) = self.thread.take() {
-            let _ = self.tx.send(Inbound::Shutdown);
-            let _ = t.join();
-        }
+    pub fn stop(self) -> Result<(), String> {
+        self.service.stop()
     }
 }
 

@@ -23,7 +23,7 @@ use crate::wire::{
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 use std::path::{Component, Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::mpsc::{self, SyncSender};
+use std::sync::mpsc;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 use zenoh::Wait;
@@ -50,8 +50,7 @@ enum Inbound {
 
 /// A running worker; [`Worker::stop`] ends it.
 pub struct Worker {
-    tx: SyncSender<Inbound>,
-    thread: Option<std::thread::JoinHandle<Result<(), String>>>,
+    service: super::service::ServiceThread<Inbound>,
 }
 
 /// What a worker has done so far.
@@ -88,8 +87,7 @@ impl Worker {
         let queryable = session
             .declare_queryable(keys.run())
             .callback(move |query| {
-                // Busy: refuse at once, from zenoh's thread, without reading the payload.
-                if busy_q.swap(true, Ordering::AcqRel) {
+                let refuse_busy = |q: zenoh::query::Query| {
                     let r = refusal(
                         &id_q,
                         "",
@@ -97,11 +95,15 @@ impl Worker {
                         true,
                         &counters_q,
                     );
+                    let _ = q.reply_err(r).wait();
+                };
+                // Busy: refuse at once, from zenoh's thread, without reading the payload.
+                if busy_q.swap(true, Ordering::AcqRel) {
                     log_q(&format!(
                         "refused (busy) a request from {}",
                         query.key_expr()
                     ));
-                    let _ = query.reply_err(r).wait();
+                    refuse_busy(query);
                     return;
                 }
                 if let Err(e) = tx_q.try_send(Inbound::Query(query)) {
@@ -109,14 +111,7 @@ impl Worker {
                     if let mpsc::TrySendError::Full(Inbound::Query(q))
                     | mpsc::TrySendError::Disconnected(Inbound::Query(q)) = e
                     {
-                        let r = refusal(
-                            &id_q,
-                            "",
-                            "busy: running another request",
-                            true,
-                            &counters_q,
-                        );
-                        let _ = q.reply_err(r).wait();
+                        refuse_busy(q);
                     }
                 }
             })
@@ -173,28 +168,13 @@ impl Worker {
             })
             .map_err(|e| format!("cannot start the worker thread: {e}"))?;
         Ok(Worker {
-            tx,
-            thread: Some(thread),
+            service: super::service::ServiceThread::new(tx, thread, || Inbound::Shutdown, "worker"),
         })
     }
 
     /// End the worker (after the request it is running, if any) and close its session.
-    pub fn stop(mut self) -> Result<(), String> {
-        let _ = self.tx.send(Inbound::Shutdown);
-        match self.thread.take().map(|t| t.join()) {
-            Some(Ok(r)) => r,
-            Some(Err(_)) => Err("the worker thread panicked".into()),
-            None => Ok(()),
-        }
-    }
-}
-
-impl Drop for Worker {
-    fn drop(&mut self) {
-        if let Some(t) = self.thread.take() {
-            let _ = self.tx.send(Inbound::Shutdown);
-            let _ = t.join();
-        }
+    pub fn stop(self) -> Result<(), String> {
+        self.service.stop()
     }
 }
 
