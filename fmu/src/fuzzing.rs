@@ -6,7 +6,7 @@
 //!
 //! A panic inside an export is caught there (no panic crosses the C boundary) and answered with an error status,
 //! so the harness counts panics on its own thread with a panic hook and fails if any happened: a caught panic is
-//! still a bug. Values that would only make a run long, not wrong, are bounded (steps ≤ 0.02 s, `dx_m` ≥ 0.02 m,
+//! still a bug. Values that would only make a run long, not wrong, are bounded (steps ≤ 5 ms, about ten time steps of the fuzz scene, `dx_m` ≥ 0.02 m,
 //! `output_interval_s` ≥ 1 ms unless non-finite, zero or negative) so that one input takes milliseconds.
 
 use crate::fmi2::*;
@@ -223,12 +223,16 @@ fn bounded(vr: u32, v: f64) -> f64 {
     }
 }
 
+/// The longest communication step a sequence takes (s): the fuzz scene's time step is about 0.4 ms, and what a
+/// step exercises (substeps, output grid, paddle limits) is there after a few of them.
+const MAX_STEP_S: f64 = 0.005;
+
 fn step_size(b: &mut Bytes) -> f64 {
     match b.u8() % 8 {
-        0 => b.real().min(0.02),
+        0 => b.real().min(MAX_STEP_S),
         1 => f64::NAN,
         2 => f64::INFINITY,
-        _ => (b.u8() as f64 + 1.0) * 0.02 / 256.0,
+        _ => (b.u8() as f64 + 1.0) * MAX_STEP_S / 256.0,
     }
 }
 

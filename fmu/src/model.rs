@@ -38,8 +38,8 @@ fn err<T>(msg: impl Into<String>) -> R<T> {
     Err(Fault::Error(msg.into()))
 }
 
-/// Parameter values.
-#[derive(Clone, Debug, PartialEq)]
+/// Parameter values; the defaults (empty, zero) mean "as the packaged scene".
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Params {
     pub scene: String,
     pub scene_overrides: String,
@@ -55,6 +55,19 @@ pub struct Dynamic {
     pub dx_dt: f64,
     pub du_dt: f64,
     pub status: i32,
+}
+
+impl Dynamic {
+    /// The inputs and status at instantiation.
+    fn start() -> Dynamic {
+        Dynamic {
+            x_m: 0.0,
+            u_m_s: 0.0,
+            dx_dt: 0.0,
+            du_dt: 0.0,
+            status: status_code::OK,
+        }
+    }
 }
 
 pub struct Model {
@@ -94,19 +107,8 @@ impl Model {
             vars,
             token,
             resources: resources.to_path_buf(),
-            params: Params {
-                scene: String::new(),
-                scene_overrides: String::new(),
-                dx_m: 0.0,
-                output_interval_s: 0.0,
-            },
-            dynamic: Dynamic {
-                x_m: 0.0,
-                u_m_s: 0.0,
-                dx_dt: 0.0,
-                du_dt: 0.0,
-                status: status_code::OK,
-            },
+            params: Params::default(),
+            dynamic: Dynamic::start(),
             packaged,
             component: None,
             grid_s: 0.0,
@@ -123,16 +125,16 @@ impl Model {
         self.component.is_some()
     }
 
-    /// Back to the state after instantiation: parameters and inputs at their start values, no flume.
+    /// Back to the state after instantiation: parameters and inputs at their start values, no flume. The
+    /// packaged scene, variables and token are kept (they cannot change while instantiated), so a reset neither
+    /// reads the resources again nor can fail because they were removed.
     pub fn reset(&mut self) {
-        let fresh = Model::new(&self.resources);
-        match fresh {
-            Ok(m) => *self = m,
-            Err(_) => {
-                self.component = None;
-                self.warned_ignored_inputs = false;
-            }
-        }
+        self.params = Params::default();
+        self.dynamic = Dynamic::start();
+        self.component = None;
+        self.grid_s = 0.0;
+        self.warned_ignored_inputs = false;
+        self.warnings.clear();
     }
 
     /// The scene the parameters name, with the overrides applied.
@@ -149,6 +151,10 @@ impl Model {
             overrides.push(format!("sph.dx_m={:?}", self.params.dx_m));
         }
         let path = if self.params.scene.is_empty() {
+            if overrides.is_empty() {
+                // The packaged scene as loaded at instantiation: no second read or parse.
+                return Ok(self.packaged.clone());
+            }
             self.resources.join(RESOURCE_SCENE)
         } else {
             let p = self.params.scene.as_str();

@@ -362,6 +362,36 @@ fn a_restored_state_continues_bit_identically_in_both_versions() {
 }
 
 #[test]
+fn a_reset_instance_runs_as_a_fresh_one_even_with_its_resources_gone() {
+    let bits = |r: &Vec<Vec<f64>>| {
+        r.iter()
+            .flatten()
+            .map(|x| x.to_bits())
+            .collect::<Vec<u64>>()
+    };
+    for version in [2u8, 3] {
+        let dir = resources(&format!("reset{version}"), "");
+        let mut fresh = instance(version, &dir);
+        initialise(&mut fresh);
+        let expected = drive(&mut fresh, 0, 8, 0.01);
+        // Change a parameter and step away from the start, then reset: the parameter and the flume go back
+        // to the packaged ones. The resources are removed first: a reset does not read them again.
+        let mut i = instance(version, &dir);
+        assert_eq!(
+            i.set_reals("set", &[VR_OUTPUT_INTERVAL], &[0.02]),
+            Status::Ok
+        );
+        initialise(&mut i);
+        drive(&mut i, 0, 3, 0.01);
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert_eq!(i.reset("reset"), Status::Ok, "{:?}", i.last_message);
+        initialise(&mut i);
+        assert_eq!(i.get_reals("get", &[VR_OUTPUT_INTERVAL]).1, [0.0]);
+        assert_eq!(bits(&drive(&mut i, 0, 8, 0.01)), bits(&expected));
+    }
+}
+
+#[test]
 fn a_blow_up_is_a_discard_with_the_last_successful_time() {
     // A fixed time step far beyond stability: the flume blows up within the first steps.
     let dir = resources("blowup", "");
