@@ -1,5 +1,9 @@
 //! Validation against published experiments and analytical solutions in `../shared/reference/`.
 //! Each test prints its measured error; tolerances are the issue's, never widened to pass.
+//!
+//! For experiments, `SPHFLUME_VALIDATION_SET` adds `--set` overrides (separated by `;`) to every shipped scene,
+//! after the test's own: e.g. `SPHFLUME_VALIDATION_SET='sph.density_diffusion={method="none"}'`. The tests
+//! print them, so that such a run is never taken for the shipped scene's.
 
 use sphflume::cases;
 use sphflume::scene::Scene;
@@ -16,7 +20,16 @@ fn reference_dir() -> PathBuf {
 
 /// A shipped scene with `--set` overrides.
 fn shipped(name: &str, sets: &[&str]) -> Scene {
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let mut sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    if let Ok(extra) = std::env::var("SPHFLUME_VALIDATION_SET") {
+        let extra: Vec<&str> = extra
+            .split(';')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .collect();
+        println!("{name}: with SPHFLUME_VALIDATION_SET overrides {extra:?}");
+        sets.extend(extra.iter().map(|s| s.to_string()));
+    }
     Scene::load(&root().join("examples/scenes").join(name), &sets).unwrap_or_else(|e| panic!("{e}"))
 }
 
