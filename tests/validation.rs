@@ -316,17 +316,18 @@ fn regular_waves_celerity_height_harmonics_and_decay() {
     assert_met(missed);
 }
 
-/// The decay guard at H/dx = 10 (dx = 0.01 m; about 30 min on 2 cores; not yet run to the end here).
+/// The decay guard at H/dx = 10 (dx = 0.01 m; not yet run to the end here). 4× the particles and 2× the steps of
+/// the H/dx = 5 run (6.5 min on 2 idle cores): about 50 min.
 /// Run: `cargo test --test validation -- --ignored regular_waves_decay_at_h_over_dx_10 --nocapture`.
 #[test]
-#[ignore = "about 30 min on 2 cores"]
+#[ignore = "about 50 min on 2 cores (estimated: 8x the H/dx = 5 run)"]
 fn regular_waves_decay_at_h_over_dx_10() {
     assert_decay_guard(&regular_run(0.01));
 }
 
-/// The decay guard at H/dx = 20 (dx = 0.005 m): 8 × the H/dx = 10 run, some 4 h on 2 cores; not run here yet.
+/// The decay guard at H/dx = 20 (dx = 0.005 m): 8 × the H/dx = 10 run, some 7 h on 2 cores; not run here yet.
 #[test]
-#[ignore = "about 4 h on 2 cores"]
+#[ignore = "about 7 h on 2 cores (estimated)"]
 fn regular_waves_decay_at_h_over_dx_20() {
     assert_decay_guard(&regular_run(0.005));
 }
