@@ -57,19 +57,6 @@ pub struct Dynamic {
     pub status: i32,
 }
 
-impl Dynamic {
-    /// The inputs and status at instantiation.
-    fn start() -> Dynamic {
-        Dynamic {
-            x_m: 0.0,
-            u_m_s: 0.0,
-            dx_dt: 0.0,
-            du_dt: 0.0,
-            status: status_code::OK,
-        }
-    }
-}
-
 pub struct Model {
     pub vars: Vec<Var>,
     pub token: String,
@@ -103,18 +90,35 @@ impl Model {
         let packaged = Scene::load(&path, &[]).map_err(|e| e.to_string())?;
         let vars = vars::variables(&packaged)?;
         let token = vars::token(&vars);
-        Ok(Model {
+        Ok(Model::instantiated(
+            resources.to_path_buf(),
+            packaged,
             vars,
             token,
-            resources: resources.to_path_buf(),
+        ))
+    }
+
+    /// The state after instantiation, from what instantiation read: the one place that lists the start values,
+    /// shared by [`Model::new`] and [`Model::reset`].
+    fn instantiated(resources: PathBuf, packaged: Scene, vars: Vec<Var>, token: String) -> Model {
+        Model {
+            vars,
+            token,
+            resources,
             params: Params::default(),
-            dynamic: Dynamic::start(),
+            dynamic: Dynamic {
+                x_m: 0.0,
+                u_m_s: 0.0,
+                dx_dt: 0.0,
+                du_dt: 0.0,
+                status: status_code::OK,
+            },
             packaged,
             component: None,
             grid_s: 0.0,
             warned_ignored_inputs: false,
             warnings: Vec::new(),
-        })
+        }
     }
 
     pub fn var(&self, vr: u32, version: u8) -> Option<&Var> {
@@ -129,12 +133,11 @@ impl Model {
     /// packaged scene, variables and token are kept (they cannot change while instantiated), so a reset neither
     /// reads the resources again nor can fail because they were removed.
     pub fn reset(&mut self) {
-        self.params = Params::default();
-        self.dynamic = Dynamic::start();
-        self.component = None;
-        self.grid_s = 0.0;
-        self.warned_ignored_inputs = false;
-        self.warnings.clear();
+        let resources = std::mem::take(&mut self.resources);
+        let vars = std::mem::take(&mut self.vars);
+        let token = std::mem::take(&mut self.token);
+        let packaged = self.packaged.clone();
+        *self = Model::instantiated(resources, packaged, vars, token);
     }
 
     /// The scene the parameters name, with the overrides applied.
