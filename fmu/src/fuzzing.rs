@@ -6,8 +6,9 @@
 //!
 //! A panic inside an export is caught there (no panic crosses the C boundary) and answered with an error status,
 //! so the harness counts panics on its own thread with a panic hook and fails if any happened: a caught panic is
-//! still a bug. Values that would only make a run long, not wrong, are bounded (steps ≤ 5 ms, about ten time steps of the fuzz scene, `dx_m` ≥ 0.02 m,
-//! `output_interval_s` ≥ 1 ms unless non-finite, zero or negative) so that one input takes milliseconds.
+//! still a bug. Values that would only make a run long, not wrong, are bounded (steps ≤ 5 ms, about ten time
+//! steps of the fuzz scene; `dx_m` ≥ 0.02 m; `output_interval_s` ≥ 1 ms unless non-finite, zero or negative) so
+//! that one input takes milliseconds.
 
 use crate::fmi2::*;
 use crate::fmi3::*;
