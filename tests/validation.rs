@@ -337,11 +337,11 @@ fn regular_waves_decay_at_h_over_dx_20() {
 /// dx = 0.005 m as the scene (H/dx = 4 … 20); the wall stands 1.15 m from the paddle instead of 2 m so that the
 /// five runs take minutes (the Goring paddle makes the wave whole; it needs no run to form). The tank is 0.5 m
 /// high: the seed's 0.3 m is lower than the run-up for H/d ≥ 0.3 (the first attempt lost a particle over the top
-/// at t = 1.61 s). Measured (2026-12-13): −1.8 / +0.5 / +2.3 / +4.2 / +15.2 % for H/d = 0.1 … 0.5: met to 0.4,
-/// missed at 0.5 (R/d 1.404 vs 1.219: a thin jet up the wall). About 15 min on an idle 2-core machine.
-/// Run: `cargo test --test validation -- --ignored wall_runup --nocapture`.
+/// at t = 1.61 s). Measured (2026-12-13, the scene's Wendland C2 at h = 2 dx, α = 0): +0.1 / −1.5 / +0.7 / +4.7 /
+/// +2.2 % for H/d = 0.1 … 0.5, all met (1,352 s on 1 thread beside another run). With the cubic spline at
+/// h = 1.3 dx and α = 0.01 (the scene before): −1.8 / +0.5 / +2.3 / +4.2 / +15.2 %, the crest running up the
+/// wall at H/d = 0.5 in a tongue a few h wide.
 #[test]
-#[ignore = "target missed at H/d = 0.5 (+15.2 %; met from 0.1 to 0.4); about 15 min on 2 cores"]
 fn wall_runup_matches_su_mirie_for_h_over_d_0_1_to_0_5() {
     let d = 0.2;
     let (mut report, mut missed) = (vec![], vec![]);
