@@ -316,11 +316,12 @@ fn regular_waves_celerity_height_harmonics_and_decay() {
     assert_met(missed);
 }
 
-/// The decay guard at H/dx = 10 (dx = 0.01 m; not yet run to the end here). 4× the particles and 2× the steps of
-/// the H/dx = 5 run (6.5 min on 2 idle cores): about 50 min.
+/// The decay guard at H/dx = 10 (dx = 0.01 m). Measured (2026-12-13, 2 threads, 3,107 s): 1.69 % lost per
+/// wavelength (met); beside it, not asserted here, celerity +2.62 % (+0.72 % against Stokes third order), heights
+/// 0.0940 … 0.0932 m (worst −6.8 %), second harmonic −13 %, Kr 2.1 %.
 /// Run: `cargo test --test validation -- --ignored regular_waves_decay_at_h_over_dx_10 --nocapture`.
 #[test]
-#[ignore = "about 50 min on 2 cores (estimated: 8x the H/dx = 5 run)"]
+#[ignore = "met (1.69 %/L), but about 52 min on 2 cores"]
 fn regular_waves_decay_at_h_over_dx_10() {
     assert_decay_guard(&regular_run(0.01));
 }
