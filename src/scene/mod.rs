@@ -534,6 +534,7 @@ impl SceneFile {
         match s.density_diffusion {
             DensityDiffusion::MolteniColagrossi2009 { delta }
             | DensityDiffusion::Fourtakas2019 { delta }
+            | DensityDiffusion::Antuono2010 { delta }
                 if !(0.0..=1.0).contains(&delta) =>
             {
                 return Err(bad(

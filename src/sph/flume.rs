@@ -52,6 +52,8 @@ pub struct Flume {
     rates: Rates,
     /// Packed copy of the state for the pair loop, refreshed with the pressure.
     packed: Vec<PairState>,
+    /// Renormalised density gradients, for Antuono's δ-SPH only (else empty).
+    density_gradients: Vec<[f64; 2]>,
     // State at the start of the step (symplectic scheme).
     x0: Vec<f64>,
     y0: Vec<f64>,
@@ -107,6 +109,7 @@ impl Flume {
             model,
             rates,
             packed: Vec::with_capacity(n),
+            density_gradients: Vec::new(),
             x0: vec![0.0; n],
             y0: vec![0.0; n],
             vx0: vec![0.0; n],
@@ -519,9 +522,23 @@ impl Flume {
     /// Pack the current state and compute the rates from it.
     fn rates(&mut self) -> RateStats {
         pack(&self.ps, &mut self.packed);
+        if self.model.needs_density_gradients() {
+            self.model.density_gradients(
+                &self.ps,
+                &self.packed,
+                &self.nl,
+                &mut self.density_gradients,
+            );
+        }
         let x_held = self.x_held();
-        self.model
-            .rates(&self.ps, &self.packed, &self.nl, x_held, &mut self.rates)
+        self.model.rates(
+            &self.ps,
+            &self.packed,
+            &self.density_gradients,
+            &self.nl,
+            x_held,
+            &mut self.rates,
+        )
     }
 
     /// Beyond this abscissa (m) particles are held at rest this step: the wave front of
@@ -1056,6 +1073,64 @@ mod tests {
         assert!(r1.abs() <= 0.01, "run-up after 0.3 s {r1}");
         assert!(
             f.max_speed < 0.1,
+            "still water moving at {} m/s",
+            f.max_speed
+        );
+    }
+
+    /// Antuono's δ-SPH on a linear density field: the renormalised gradient is the field's own, at the free
+    /// surface and walls as inside, and the diffusion it subtracts leaves no density rate (Molteni &
+    /// Colagrossi's does, so the check can fail).
+    #[test]
+    fn renormalised_density_gradient_is_exact_on_a_linear_field_and_cancels_diffusion() {
+        let (gx, gy) = (3.0, -20.0);
+        let rates_of = |method: &str| {
+            let s = tank_scene(
+                0.0,
+                0.1,
+                &format!("[sph.density_diffusion]\nmethod = \"{method}\"\n"),
+            );
+            let mut f = s.flume();
+            for i in f.ps.n_boundary..f.ps.len() {
+                f.ps.rho[i] = 1000.0 + gx * f.ps.x[i] + gy * f.ps.y[i];
+                f.ps.vx[i] = 0.0;
+                f.ps.vy[i] = 0.0;
+            }
+            f.rates();
+            f
+        };
+        let f = rates_of("antuono2010");
+        let (nb, n) = (f.ps.n_boundary, f.ps.len());
+        let grad = &f.density_gradients;
+        // Corrected where L is well conditioned: the exact gradient to rounding.
+        let exact = |i: usize| (grad[i][0] - gx).abs() < 1e-6 && (grad[i][1] - gy).abs() < 1e-6;
+        let corrected = (nb..n).filter(|&i| exact(i)).count();
+        assert!(
+            corrected == n - nb,
+            "{} of {} fluid particles without the exact gradient",
+            n - nb - corrected,
+            n - nb
+        );
+        let max_drho = (nb..n).map(|i| f.rates.drho[i].abs()).fold(0.0, f64::max);
+        let mc = rates_of("molteni_colagrossi2009");
+        let max_drho_mc = (nb..n).map(|i| mc.rates.drho[i].abs()).fold(0.0, f64::max);
+        assert!(
+            max_drho < 1e-6 * max_drho_mc && max_drho_mc > 1.0,
+            "Antuono {max_drho} kg/m³/s against Molteni & Colagrossi {max_drho_mc}"
+        );
+    }
+
+    #[test]
+    fn still_water_stays_still_with_antuonos_diffusion() {
+        let s = tank_scene(
+            0.0,
+            0.1,
+            "[sph.density_diffusion]\nmethod = \"antuono2010\"\n",
+        );
+        let mut f = s.flume();
+        f.advance_to(0.3).unwrap();
+        assert!(
+            f.max_speed < 0.05,
             "still water moving at {} m/s",
             f.max_speed
         );

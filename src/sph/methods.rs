@@ -22,6 +22,15 @@ pub enum DensityDiffusion {
         #[serde(default = "default_delta")]
         delta: f64,
     },
+    /// Antuono et al. (2010), the δ-SPH of Marrone et al. (2011): Molteni & Colagrossi less the renormalised
+    /// density gradient, `ψ_ab = 2(ρ_b − ρ_a) r_ba/r² − (⟨∇ρ⟩_a + ⟨∇ρ⟩_b)`, so that the term vanishes on any
+    /// linear density field (hydrostatics included) and, with the renormalisation `L_a`, also where the kernel
+    /// is truncated at the free surface. One more pass over the neighbours per force evaluation.
+    Antuono2010 {
+        /// Diffusion coefficient δ (dimensionless). Default 0.1.
+        #[serde(default = "default_delta")]
+        delta: f64,
+    },
 }
 
 fn default_delta() -> f64 {

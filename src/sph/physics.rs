@@ -105,6 +105,8 @@ pub struct PairModel {
     diffusion: f64,
     /// Subtract the hydrostatic density difference (Fourtakas et al. 2019).
     hydrostatic_diffusion: bool,
+    /// Subtract the renormalised density gradients instead (Antuono et al. 2010).
+    renormalised_diffusion: bool,
     /// `ρ0 / c0²`.
     rho0_over_c0_sq: f64,
     /// Boundary particles with index below this repel fluid (the seed's wall line); 0 for DBC.
@@ -129,12 +131,17 @@ pub struct PairTerms {
 impl PairModel {
     pub fn new(params: &Params, n_repulsive: usize) -> Self {
         let h = params.h_m;
-        let (diffusion, hydro) = match params.density_diffusion {
-            DensityDiffusion::None => (0.0, false),
+        let (diffusion, hydro, renormalised) = match params.density_diffusion {
+            DensityDiffusion::None => (0.0, false, false),
             DensityDiffusion::MolteniColagrossi2009 { delta } => {
-                (2.0 * delta * h * params.c0_m_s, false)
+                (2.0 * delta * h * params.c0_m_s, false, false)
             }
-            DensityDiffusion::Fourtakas2019 { delta } => (2.0 * delta * h * params.c0_m_s, true),
+            DensityDiffusion::Fourtakas2019 { delta } => {
+                (2.0 * delta * h * params.c0_m_s, true, false)
+            }
+            DensityDiffusion::Antuono2010 { delta } => {
+                (2.0 * delta * h * params.c0_m_s, false, true)
+            }
         };
         let n_repulsive = match params.boundary {
             BoundaryMethod::MirrorParticles { .. } => n_repulsive,
@@ -152,6 +159,7 @@ impl PairModel {
             gravity: params.gravity_m_s2,
             diffusion,
             hydrostatic_diffusion: hydro,
+            renormalised_diffusion: renormalised,
             rho0_over_c0_sq: params.rho0_kg_m3 / (params.c0_m_s * params.c0_m_s),
             n_repulsive,
             repulsion: params.repulsion_m2_s2,
@@ -166,8 +174,14 @@ impl PairModel {
         &self.kernel
     }
 
-    /// Everything fluid particle `a` receives from neighbour `b` (fluid or boundary), gravity excluded: the
-    /// pair loop's arithmetic for a row of one.
+    /// Whether the rates need [`PairModel::density_gradients`] first.
+    pub fn needs_density_gradients(&self) -> bool {
+        self.renormalised_diffusion && self.diffusion != 0.0
+    }
+
+    /// Everything fluid particle `a` receives from boundary particle `b`, gravity excluded: the pair loop's
+    /// arithmetic for a row of one. (Density diffusion acts between fluid particles only, so no density
+    /// gradient enters.)
     pub fn fluid_pair(
         &self,
         a: &PairState,
@@ -175,44 +189,119 @@ impl PairModel {
         b_index: usize,
         n_boundary: usize,
     ) -> PairTerms {
-        self.fluid_row_with(a, &[b_index as u32], |_| b, n_boundary)
+        debug_assert!(
+            b_index < n_boundary,
+            "fluid_pair is for boundary neighbours"
+        );
+        self.fluid_row_with(
+            a,
+            [0.0; 2],
+            &[b_index as u32],
+            |_| b,
+            |_| [0.0; 2],
+            n_boundary,
+        )
     }
 
-    /// Sum of [`PairTerms`] over one neighbour row, gravity excluded.
+    /// Sum of [`PairTerms`] over one neighbour row, gravity excluded. `grad` holds the density gradients when
+    /// [`PairModel::needs_density_gradients`], and may be empty otherwise.
     #[inline(always)]
     pub fn fluid_row(
         &self,
-        a: &PairState,
+        a_index: usize,
         row: &[u32],
         st: &[PairState],
+        grad: &[[f64; 2]],
         n_boundary: usize,
     ) -> PairTerms {
-        self.fluid_row_with(a, row, |b| &st[b], n_boundary)
+        let ga = if self.needs_density_gradients() {
+            grad[a_index]
+        } else {
+            [0.0; 2]
+        };
+        self.fluid_row_with(&st[a_index], ga, row, |b| &st[b], |b| grad[b], n_boundary)
     }
 
     #[inline(always)]
     fn fluid_row_with<'s>(
         &self,
         a: &PairState,
+        ga: [f64; 2],
         row: &[u32],
         state: impl Fn(usize) -> &'s PairState,
+        grad: impl Fn(usize) -> [f64; 2],
+        n_boundary: usize,
+    ) -> PairTerms {
+        match (self.viscous, self.needs_density_gradients()) {
+            (true, true) => self.row_kernel::<true, true>(a, ga, row, &state, &grad, n_boundary),
+            (true, false) => self.row_kernel::<true, false>(a, ga, row, &state, &grad, n_boundary),
+            (false, true) => self.row_kernel::<false, true>(a, ga, row, &state, &grad, n_boundary),
+            (false, false) => {
+                self.row_kernel::<false, false>(a, ga, row, &state, &grad, n_boundary)
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn row_kernel<'s, const VISCOUS: bool, const RENORM: bool>(
+        &self,
+        a: &PairState,
+        ga: [f64; 2],
+        row: &[u32],
+        state: &impl Fn(usize) -> &'s PairState,
+        grad: &impl Fn(usize) -> [f64; 2],
         n_boundary: usize,
     ) -> PairTerms {
         let k = self.kernel;
-        match (self.kernel.kind(), self.viscous) {
-            (KernelKind::CubicSpline, true) => {
-                row_sum::<true, _, _>(self, a, row, &state, n_boundary, &|r, ir| k.f_cubic(r, ir))
+        let rs = RowSum {
+            m: self,
+            a,
+            ga,
+            row,
+            state,
+            grad,
+            n_boundary,
+        };
+        match k.kind() {
+            KernelKind::CubicSpline => {
+                row_sum::<VISCOUS, RENORM, _, _, _>(&rs, &|r, ir| k.f_cubic(r, ir))
             }
-            (KernelKind::CubicSpline, false) => {
-                row_sum::<false, _, _>(self, a, row, &state, n_boundary, &|r, ir| k.f_cubic(r, ir))
-            }
-            (KernelKind::WendlandC2, true) => {
-                row_sum::<true, _, _>(self, a, row, &state, n_boundary, &|r, _| k.f_wendland(r))
-            }
-            (KernelKind::WendlandC2, false) => {
-                row_sum::<false, _, _>(self, a, row, &state, n_boundary, &|r, _| k.f_wendland(r))
+            KernelKind::WendlandC2 => {
+                row_sum::<VISCOUS, RENORM, _, _, _>(&rs, &|r, _| k.f_wendland(r))
             }
         }
+    }
+
+    /// The renormalised density gradient ⟨∇ρ⟩_a = L_a Σ_b V_b (ρ_b − ρ_a) ∇_a W_ab of every fluid particle, with
+    /// L_a = [Σ_b V_b (r_b − r_a) ⊗ ∇_a W_ab]⁻¹ (Antuono et al. 2010), over fluid neighbours only, as the
+    /// diffusion term is. Where L_a is near singular (a particle with too few neighbours, its condition
+    /// 4 det/trace² below 1/10) the plain SPH gradient is kept. Boundary slots get zero.
+    pub fn density_gradients(
+        &self,
+        ps: &Particles,
+        st: &[PairState],
+        nl: &NeighbourList,
+        out: &mut Vec<[f64; 2]>,
+    ) {
+        let nb = ps.n_boundary;
+        out.resize(ps.len(), [0.0; 2]);
+        out[..nb].iter_mut().for_each(|g| *g = [0.0; 2]);
+        out[nb..]
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(k, g)| {
+                let a = nb + k;
+                let sa = &st[a];
+                let [mxx, mxy, myy, gx, gy] = self.gradient_row(sa, nl.row(a), st, nb);
+                let det = mxx * myy - mxy * mxy;
+                let tr = mxx + myy;
+                *g = if det > 0.025 * tr * tr {
+                    [(myy * gx - mxy * gy) / det, (mxx * gy - mxy * gx) / det]
+                } else {
+                    [gx, gy]
+                };
+            });
     }
 
     /// Density rate of an evolving boundary particle from one neighbour (fluid only).
@@ -239,10 +328,25 @@ impl PairModel {
 
     /// Rates of every fluid and evolving boundary particle with `x ≤ x_held` (f64::INFINITY: all); those beyond
     /// get zero rates, gravity included, so that they stay exactly as they are. Mirror slots are left at zero.
+    /// Σ over a row of fluid neighbours of M = Σ V_b (r_b − r_a) ⊗ r_ab F = −Σ V_b F r_ab ⊗ r_ab (symmetric:
+    /// xx, xy, yy) and G = Σ V_b (ρ_b − ρ_a) F r_ab.
+    #[inline(always)]
+    fn gradient_row(&self, a: &PairState, row: &[u32], st: &[PairState], nb: usize) -> [f64; 5] {
+        let k = self.kernel;
+        match k.kind() {
+            KernelKind::CubicSpline => {
+                gradient_sum(self, a, row, st, nb, &|r, ir| k.f_cubic(r, ir))
+            }
+            KernelKind::WendlandC2 => gradient_sum(self, a, row, st, nb, &|r, _| k.f_wendland(r)),
+        }
+    }
+
+    /// `grad`: as for [`PairModel::fluid_row`].
     pub fn rates(
         &self,
         ps: &Particles,
         st: &[PairState],
+        grad: &[[f64; 2]],
         nl: &NeighbourList,
         x_held: f64,
         out: &mut Rates,
@@ -264,7 +368,7 @@ impl PairModel {
                     (*ax, *ay, *drho) = (0.0, 0.0, 0.0);
                     return (acc, visc, held + 1);
                 }
-                let s = self.fluid_row(sa, nl.row(a), st, nb);
+                let s = self.fluid_row(a, nl.row(a), st, grad, nb);
                 *ax = s.ax + g0;
                 *ay = s.ay + g1;
                 *drho = s.drho;
@@ -311,24 +415,98 @@ pub const LANES: usize = 8;
 /// order, so the result depends only on the row: not on the thread count nor on the CPU's vector width.
 // Index loops over lanes on purpose: that is the shape the vectoriser needs.
 #[allow(clippy::needless_range_loop)]
+/// [`PairModel::gradient_row`], `LANES` neighbours at a time as in [`row_sum`] (same padding, same fixed order).
+#[allow(clippy::needless_range_loop)]
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+avx"))]
-fn row_sum<'s, const VISCOUS: bool, S: Fn(usize) -> &'s PairState, K: Fn(f64, f64) -> f64>(
+fn gradient_sum<K: Fn(f64, f64) -> f64>(
     m: &PairModel,
     a: &PairState,
     row: &[u32],
-    state: &S,
+    st: &[PairState],
     n_boundary: usize,
     kernel_f: &K,
+) -> [f64; 5] {
+    let mut acc = [[0.0f64; LANES]; 5];
+    for chunk in row.chunks(LANES) {
+        let mut b = [[0.0f64; LANES]; 5];
+        for l in 0..LANES {
+            let (s, fluid) = match chunk.get(l) {
+                Some(&j) => (&st[j as usize], (j as usize >= n_boundary) as u8 as f64),
+                None => (a, 0.0),
+            };
+            b[0][l] = s.x;
+            b[1][l] = s.y;
+            b[2][l] = s.rho;
+            b[3][l] = s.inv_rho;
+            b[4][l] = fluid;
+        }
+        for l in 0..LANES {
+            let dx = a.x - b[0][l];
+            let dy = a.y - b[1][l];
+            let r = (dx * dx + dy * dy).max(1e-300).sqrt();
+            let vf = b[4][l] * m.mass * b[3][l] * kernel_f(r, 1.0 / r);
+            acc[0][l] -= vf * dx * dx;
+            acc[1][l] -= vf * dx * dy;
+            acc[2][l] -= vf * dy * dy;
+            let dr = vf * (b[2][l] - a.rho);
+            acc[3][l] += dr * dx;
+            acc[4][l] += dr * dy;
+        }
+    }
+    let mut t = [0.0; 5];
+    for l in 0..LANES {
+        for (t, acc) in t.iter_mut().zip(&acc) {
+            *t += acc[l];
+        }
+    }
+    t
+}
+
+/// One row's inputs to [`row_sum`].
+struct RowSum<'r, 's, S: Fn(usize) -> &'s PairState, G: Fn(usize) -> [f64; 2]> {
+    m: &'r PairModel,
+    a: &'r PairState,
+    /// Density gradient of `a` (read only with `RENORM`).
+    ga: [f64; 2],
+    row: &'r [u32],
+    state: &'r S,
+    grad: &'r G,
+    n_boundary: usize,
+}
+
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+avx"))]
+fn row_sum<
+    's,
+    const VISCOUS: bool,
+    const RENORM: bool,
+    S: Fn(usize) -> &'s PairState,
+    G: Fn(usize) -> [f64; 2],
+    K: Fn(f64, f64) -> f64,
+>(
+    rs: &RowSum<'_, 's, S, G>,
+    kernel_f: &K,
 ) -> PairTerms {
+    let RowSum {
+        m,
+        a,
+        ga,
+        row,
+        state,
+        grad,
+        n_boundary,
+    } = *rs;
     let mut acc = [[0.0f64; LANES]; 4];
     for chunk in row.chunks(LANES) {
         // Gather the chunk into one array per field (explicit gathers measured slower). Padding lanes hold
         // particle a itself with no kind: dx = dy = 0 makes every one of their terms exactly zero.
-        let mut b = [[0.0f64; LANES]; 9];
+        let mut b = [[0.0f64; LANES]; 11];
         for l in 0..LANES {
             let (s, fluid, rep) = match chunk.get(l) {
                 Some(&j) => {
                     let j = j as usize;
+                    if RENORM {
+                        [b[9][l], b[10][l]] = grad(j);
+                    }
                     (
                         state(j),
                         (j >= n_boundary) as u8 as f64,
@@ -366,8 +544,13 @@ fn row_sum<'s, const VISCOUS: bool, S: Fn(usize) -> &'s PairState, K: Fn(f64, f6
             let inv = 1.0 / (r2 + m.eta_sq);
             let inv_rho_sum = 1.0 / (a.rho + b[4][l]);
             let mf = m.mass * f;
-            // Continuity, with δ-SPH between fluid particles (Fourtakas: less the hydrostatic difference).
-            let d = a.rho - b[4][l] - hydro * (m.gravity[0] * dx + m.gravity[1] * dy);
+            // Continuity, with δ-SPH between fluid particles (Fourtakas: less the hydrostatic difference;
+            // Antuono: less the mean of the two renormalised gradients along r_ab).
+            let d = if RENORM {
+                a.rho - b[4][l] - 0.5 * ((ga[0] + b[9][l]) * dx + (ga[1] + b[10][l]) * dy)
+            } else {
+                a.rho - b[4][l] - hydro * (m.gravity[0] * dx + m.gravity[1] * dy)
+            };
             let drho = mf * vdotr + b[7][l] * m.diffusion * d * r2 * inv * mf * b[6][l];
             // Pressure and Monaghan's Π (approaching pairs only: min(μ, 0)), Lo & Shao laminar viscosity.
             // (μ also sets the viscous time-step limit, so it stays without viscosity.)
