@@ -283,7 +283,9 @@ fn sponge_reflects_under_10_percent_of_the_regular_wave() {
 /// linear, printed beside it), height 0.0935 m at 2 m falling to 0.0911 m at 3.5 m (worst −8.9 %, missed, ±5 %;
 /// 2.67 % lost per wavelength, guard 2 % missed), second harmonic −11 % of Stokes (within ±25 %). With α = 0.01:
 /// +3.35 %, −15.6 %, 6.0 % per wavelength, −22 %; with the cubic spline at h = 1.3 dx and α = 0.01: +5.4 %,
-/// −38 %, 16.5 % per wavelength, −54 %. See the H/dx = 10 and 20 guards.
+/// −38 %, 16.5 % per wavelength, −54 %. With Antuono's δ-SPH instead of Fourtakas's (2026-12-14): +2.99 %,
+/// −7.4 %, 2.53 % per wavelength, −8 %, at 1.8× the cost (the scene keeps Fourtakas; BENCHMARKS.md). See the
+/// H/dx = 10 and 20 guards.
 #[test]
 #[ignore = "targets missed at H/dx = 5 (celerity +2.9 %, height −8.9 %, decay 2.7 %/L); about 7 min"]
 fn regular_waves_celerity_height_harmonics_and_decay() {

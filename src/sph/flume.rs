@@ -52,8 +52,8 @@ pub struct Flume {
     rates: Rates,
     /// Packed copy of the state for the pair loop, refreshed with the pressure.
     packed: Vec<PairState>,
-    /// Renormalised density gradients, for Antuono's δ-SPH only (else empty).
-    density_gradients: Vec<[f64; 2]>,
+    /// Scratch for the renormalised density gradients (Antuono's δ-SPH only; they travel in `packed`).
+    density_gradients: Vec<[f32; 2]>,
     // State at the start of the step (symplectic scheme).
     x0: Vec<f64>,
     y0: Vec<f64>,
@@ -525,20 +525,14 @@ impl Flume {
         if self.model.needs_density_gradients() {
             self.model.density_gradients(
                 &self.ps,
-                &self.packed,
+                &mut self.packed,
                 &self.nl,
                 &mut self.density_gradients,
             );
         }
         let x_held = self.x_held();
-        self.model.rates(
-            &self.ps,
-            &self.packed,
-            &self.density_gradients,
-            &self.nl,
-            x_held,
-            &mut self.rates,
-        )
+        self.model
+            .rates(&self.ps, &self.packed, &self.nl, x_held, &mut self.rates)
     }
 
     /// Beyond this abscissa (m) particles are held at rest this step: the wave front of
@@ -1102,8 +1096,10 @@ mod tests {
         let f = rates_of("antuono2010");
         let (nb, n) = (f.ps.n_boundary, f.ps.len());
         let grad = &f.density_gradients;
-        // Corrected where L is well conditioned: the exact gradient to rounding.
-        let exact = |i: usize| (grad[i][0] - gx).abs() < 1e-6 && (grad[i][1] - gy).abs() < 1e-6;
+        // Corrected where L is well conditioned: the exact gradient to rounding (f32).
+        let exact = |i: usize| {
+            (grad[i][0] as f64 - gx).abs() < 1e-5 && (grad[i][1] as f64 - gy).abs() < 1e-5
+        };
         let corrected = (nb..n).filter(|&i| exact(i)).count();
         assert!(
             corrected == n - nb,

@@ -25,7 +25,9 @@ pub enum DensityDiffusion {
     /// Antuono et al. (2010), the δ-SPH of Marrone et al. (2011): Molteni & Colagrossi less the renormalised
     /// density gradient, `ψ_ab = 2(ρ_b − ρ_a) r_ba/r² − (⟨∇ρ⟩_a + ⟨∇ρ⟩_b)`, so that the term vanishes on any
     /// linear density field (hydrostatics included) and, with the renormalisation `L_a`, also where the kernel
-    /// is truncated at the free surface. One more pass over the neighbours per force evaluation.
+    /// is truncated at the free surface. One more pass over the neighbours per force evaluation: 1.8× the cost
+    /// per step. Measured against Fourtakas (δ = 0.1, BENCHMARKS.md): the regular wave's worst height −7.4 %
+    /// against −8.9 %, the solitary crest 4.20 % lost over 2 m against 3.75 %.
     Antuono2010 {
         /// Diffusion coefficient δ (dimensionless). Default 0.1.
         #[serde(default = "default_delta")]

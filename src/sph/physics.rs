@@ -39,7 +39,13 @@ pub struct PairState {
     pub p_over_rho2: f64,
     /// 1 / ρ (m³/kg)
     pub inv_rho: f64,
+    /// Renormalised density gradient (kg/m⁴), for Antuono's δ-SPH only (else zero). f32 so that it fits the
+    /// line's last 8 bytes: the pair loop then reads it with the rest, and it only enters a small correction.
+    pub grad_rho: [f32; 2],
 }
+
+// One neighbour, one cache line.
+const _: () = assert!(std::mem::size_of::<PairState>() == 64);
 
 /// Pack the particles' state for a force pass (after the pressure update).
 pub fn pack(ps: &Particles, out: &mut Vec<PairState>) {
@@ -58,6 +64,7 @@ pub fn pack(ps: &Particles, out: &mut Vec<PairState>) {
                 rho,
                 p_over_rho2: ps.p[i] * inv_rho * inv_rho,
                 inv_rho,
+                grad_rho: [0.0; 2],
             };
         });
 }
@@ -193,52 +200,34 @@ impl PairModel {
             b_index < n_boundary,
             "fluid_pair is for boundary neighbours"
         );
-        self.fluid_row_with(
-            a,
-            [0.0; 2],
-            &[b_index as u32],
-            |_| b,
-            |_| [0.0; 2],
-            n_boundary,
-        )
+        self.fluid_row_with(a, &[b_index as u32], |_| b, n_boundary)
     }
 
-    /// Sum of [`PairTerms`] over one neighbour row, gravity excluded. `grad` holds the density gradients when
-    /// [`PairModel::needs_density_gradients`], and may be empty otherwise.
+    /// Sum of [`PairTerms`] over one neighbour row, gravity excluded.
     #[inline(always)]
     pub fn fluid_row(
         &self,
-        a_index: usize,
+        a: &PairState,
         row: &[u32],
         st: &[PairState],
-        grad: &[[f64; 2]],
         n_boundary: usize,
     ) -> PairTerms {
-        let ga = if self.needs_density_gradients() {
-            grad[a_index]
-        } else {
-            [0.0; 2]
-        };
-        self.fluid_row_with(&st[a_index], ga, row, |b| &st[b], |b| grad[b], n_boundary)
+        self.fluid_row_with(a, row, |b| &st[b], n_boundary)
     }
 
     #[inline(always)]
     fn fluid_row_with<'s>(
         &self,
         a: &PairState,
-        ga: [f64; 2],
         row: &[u32],
         state: impl Fn(usize) -> &'s PairState,
-        grad: impl Fn(usize) -> [f64; 2],
         n_boundary: usize,
     ) -> PairTerms {
         match (self.viscous, self.needs_density_gradients()) {
-            (true, true) => self.row_kernel::<true, true>(a, ga, row, &state, &grad, n_boundary),
-            (true, false) => self.row_kernel::<true, false>(a, ga, row, &state, &grad, n_boundary),
-            (false, true) => self.row_kernel::<false, true>(a, ga, row, &state, &grad, n_boundary),
-            (false, false) => {
-                self.row_kernel::<false, false>(a, ga, row, &state, &grad, n_boundary)
-            }
+            (true, true) => self.row_kernel::<true, true>(a, row, &state, n_boundary),
+            (true, false) => self.row_kernel::<true, false>(a, row, &state, n_boundary),
+            (false, true) => self.row_kernel::<false, true>(a, row, &state, n_boundary),
+            (false, false) => self.row_kernel::<false, false>(a, row, &state, n_boundary),
         }
     }
 
@@ -246,28 +235,21 @@ impl PairModel {
     fn row_kernel<'s, const VISCOUS: bool, const RENORM: bool>(
         &self,
         a: &PairState,
-        ga: [f64; 2],
         row: &[u32],
         state: &impl Fn(usize) -> &'s PairState,
-        grad: &impl Fn(usize) -> [f64; 2],
         n_boundary: usize,
     ) -> PairTerms {
         let k = self.kernel;
-        let rs = RowSum {
-            m: self,
-            a,
-            ga,
-            row,
-            state,
-            grad,
-            n_boundary,
-        };
         match k.kind() {
             KernelKind::CubicSpline => {
-                row_sum::<VISCOUS, RENORM, _, _, _>(&rs, &|r, ir| k.f_cubic(r, ir))
+                row_sum::<VISCOUS, RENORM, _, _>(self, a, row, state, n_boundary, &|r, ir| {
+                    k.f_cubic(r, ir)
+                })
             }
             KernelKind::WendlandC2 => {
-                row_sum::<VISCOUS, RENORM, _, _, _>(&rs, &|r, _| k.f_wendland(r))
+                row_sum::<VISCOUS, RENORM, _, _>(self, a, row, state, n_boundary, &|r, _| {
+                    k.f_wendland(r)
+                })
             }
         }
     }
@@ -279,29 +261,37 @@ impl PairModel {
     pub fn density_gradients(
         &self,
         ps: &Particles,
-        st: &[PairState],
+        st: &mut [PairState],
         nl: &NeighbourList,
-        out: &mut Vec<[f64; 2]>,
+        scratch: &mut Vec<[f32; 2]>,
     ) {
         let nb = ps.n_boundary;
-        out.resize(ps.len(), [0.0; 2]);
-        out[..nb].iter_mut().for_each(|g| *g = [0.0; 2]);
-        out[nb..]
+        let n = ps.len();
+        scratch.resize(n, [0.0; 2]);
+        {
+            let st: &[PairState] = st;
+            scratch[nb..]
+                .par_iter_mut()
+                .enumerate()
+                .with_min_len(256)
+                .for_each(|(k, g)| {
+                    let a = nb + k;
+                    let [mxx, mxy, myy, gx, gy] = self.gradient_row(&st[a], nl.row(a), st, nb);
+                    let det = mxx * myy - mxy * mxy;
+                    let tr = mxx + myy;
+                    let [gx, gy] = if det > 0.025 * tr * tr {
+                        [(myy * gx - mxy * gy) / det, (mxx * gy - mxy * gx) / det]
+                    } else {
+                        [gx, gy]
+                    };
+                    *g = [gx as f32, gy as f32];
+                });
+        }
+        st[nb..n]
             .par_iter_mut()
-            .enumerate()
-            .with_min_len(256)
-            .for_each(|(k, g)| {
-                let a = nb + k;
-                let sa = &st[a];
-                let [mxx, mxy, myy, gx, gy] = self.gradient_row(sa, nl.row(a), st, nb);
-                let det = mxx * myy - mxy * mxy;
-                let tr = mxx + myy;
-                *g = if det > 0.025 * tr * tr {
-                    [(myy * gx - mxy * gy) / det, (mxx * gy - mxy * gx) / det]
-                } else {
-                    [gx, gy]
-                };
-            });
+            .zip(&scratch[nb..])
+            .with_min_len(4096)
+            .for_each(|(s, g)| s.grad_rho = *g);
     }
 
     /// Density rate of an evolving boundary particle from one neighbour (fluid only).
@@ -341,12 +331,11 @@ impl PairModel {
         }
     }
 
-    /// `grad`: as for [`PairModel::fluid_row`].
+    /// `st` carries the density gradients when [`PairModel::needs_density_gradients`].
     pub fn rates(
         &self,
         ps: &Particles,
         st: &[PairState],
-        grad: &[[f64; 2]],
         nl: &NeighbourList,
         x_held: f64,
         out: &mut Rates,
@@ -368,7 +357,7 @@ impl PairModel {
                     (*ax, *ay, *drho) = (0.0, 0.0, 0.0);
                     return (acc, visc, held + 1);
                 }
-                let s = self.fluid_row(a, nl.row(a), st, grad, nb);
+                let s = self.fluid_row(sa, nl.row(a), st, nb);
                 *ax = s.ax + g0;
                 *ay = s.ay + g1;
                 *drho = s.drho;
@@ -409,12 +398,6 @@ impl PairModel {
 /// Neighbours evaluated together in the pair loop.
 pub const LANES: usize = 8;
 
-/// Sum over one neighbour row, `LANES` neighbours at a time with no branches, so that the lanes vectorise; the
-/// AVX-512 and AVX2 builds are chosen at run time (portable binaries). Every build does the same IEEE operations
-/// in the same order (no fused multiply–add: Rust never contracts), and lane sums are combined in a fixed
-/// order, so the result depends only on the row: not on the thread count nor on the CPU's vector width.
-// Index loops over lanes on purpose: that is the shape the vectoriser needs.
-#[allow(clippy::needless_range_loop)]
 /// [`PairModel::gradient_row`], `LANES` neighbours at a time as in [`row_sum`] (same padding, same fixed order).
 #[allow(clippy::needless_range_loop)]
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+avx"))]
@@ -462,39 +445,28 @@ fn gradient_sum<K: Fn(f64, f64) -> f64>(
     t
 }
 
-/// One row's inputs to [`row_sum`].
-struct RowSum<'r, 's, S: Fn(usize) -> &'s PairState, G: Fn(usize) -> [f64; 2]> {
-    m: &'r PairModel,
-    a: &'r PairState,
-    /// Density gradient of `a` (read only with `RENORM`).
-    ga: [f64; 2],
-    row: &'r [u32],
-    state: &'r S,
-    grad: &'r G,
-    n_boundary: usize,
-}
-
+/// Sum over one neighbour row, `LANES` neighbours at a time with no branches, so that the lanes vectorise; the
+/// AVX-512 and AVX2 builds are chosen at run time (portable binaries). Every build does the same IEEE operations
+/// in the same order (no fused multiply–add: Rust never contracts), and lane sums are combined in a fixed
+/// order, so the result depends only on the row: not on the thread count nor on the CPU's vector width.
+// Index loops over lanes on purpose: that is the shape the vectoriser needs.
+#[allow(clippy::needless_range_loop)]
 #[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+avx"))]
 fn row_sum<
     's,
     const VISCOUS: bool,
     const RENORM: bool,
     S: Fn(usize) -> &'s PairState,
-    G: Fn(usize) -> [f64; 2],
     K: Fn(f64, f64) -> f64,
 >(
-    rs: &RowSum<'_, 's, S, G>,
+    m: &PairModel,
+    a: &PairState,
+    row: &[u32],
+    state: &S,
+    n_boundary: usize,
     kernel_f: &K,
 ) -> PairTerms {
-    let RowSum {
-        m,
-        a,
-        ga,
-        row,
-        state,
-        grad,
-        n_boundary,
-    } = *rs;
+    let ga = [a.grad_rho[0] as f64, a.grad_rho[1] as f64];
     let mut acc = [[0.0f64; LANES]; 4];
     for chunk in row.chunks(LANES) {
         // Gather the chunk into one array per field (explicit gathers measured slower). Padding lanes hold
@@ -504,9 +476,6 @@ fn row_sum<
             let (s, fluid, rep) = match chunk.get(l) {
                 Some(&j) => {
                     let j = j as usize;
-                    if RENORM {
-                        [b[9][l], b[10][l]] = grad(j);
-                    }
                     (
                         state(j),
                         (j >= n_boundary) as u8 as f64,
@@ -524,6 +493,10 @@ fn row_sum<
             b[6][l] = s.inv_rho;
             b[7][l] = fluid;
             b[8][l] = rep;
+            if RENORM {
+                b[9][l] = s.grad_rho[0] as f64;
+                b[10][l] = s.grad_rho[1] as f64;
+            }
         }
         let r0_sq = m.r0 * m.r0;
         let hydro = if m.hydrostatic_diffusion {
