@@ -158,12 +158,13 @@ fn still_water_bed_pressure_is_rho_g_h_and_particles_stay_still() {
 /// (the scene's kernel; the cubic spline at h = 1.3 dx lost 13.5 % of the crest between 1.5 and 2.5 m):
 /// celerity between the gauges at 1.5 and 3.5 m against √(g(d + H)) within 1 %; height loss between them under
 /// 3 %; the profile at t = 4 s against Boussinesq (shape, crest aligned; RMS stated, no tolerance given).
-/// Measured (2026-12-13) with the scene's α = 0: celerity +0.55 % (met), height loss 3.75 % over 2 m (missed),
-/// profile RMS 2.4 % of H, crest 23 mm ahead of theory's position at 4 s (with α = 0.01: −0.57 %, 6.4 %, 3.7 %,
-/// 4 mm behind). About 9 min on 2 cores, so not in CI.
+/// Measured (2026-12-14) with the scene's α = 0 and c0 = 28 m/s: celerity +0.55 % (met), height loss 2.19 % over
+/// 2 m (met), profile RMS 1.7 % of H, crest 23 mm ahead of theory's position at 4 s. With the default c0 =
+/// 10.8 m/s: +0.55 %, 3.75 % (missed), 2.4 %; with that c0 and α = 0.01: −0.57 %, 6.4 %, 3.7 %, 4 mm behind.
+/// About 12 min on 2 cores, so not in CI.
 /// Run: `cargo test --test validation -- --ignored solitary --nocapture`.
 #[test]
-#[ignore = "height-loss target missed (3.75 % over 2 m against < 3 %); celerity met (+0.55 %); about 9 min"]
+#[ignore = "met (celerity +0.55 %, height loss 2.19 % over 2 m), but about 12 min on 2 cores"]
 fn solitary_wave_celerity_height_and_profile() {
     let scene = shipped(
         "solitary_zheng2012.toml",

@@ -27,7 +27,7 @@ pub enum DensityDiffusion {
     /// linear density field (hydrostatics included) and, with the renormalisation `L_a`, also where the kernel
     /// is truncated at the free surface. One more pass over the neighbours per force evaluation: 1.8× the cost
     /// per step. Measured against Fourtakas (δ = 0.1, BENCHMARKS.md): the regular wave's worst height −7.4 %
-    /// against −8.9 %, the solitary crest 4.20 % lost over 2 m against 3.75 %.
+    /// against −8.9 %, the solitary crest 4.20 % lost over 2 m against 3.75 % (c0 = 10.8 m/s).
     Antuono2010 {
         /// Diffusion coefficient δ (dimensionless). Default 0.1.
         #[serde(default = "default_delta")]
