@@ -198,20 +198,7 @@ pub struct Curve {
 
 /// Least-squares slope of `ln t` against `ln n`.
 pub fn loglog_slope(points: &[(f64, f64)]) -> Option<f64> {
-    if points.len() < 2 {
-        return None;
-    }
-    let k = points.len() as f64;
-    let (mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0);
-    for &(n, t) in points {
-        let (a, b) = (n.ln(), t.ln());
-        sx += a;
-        sy += b;
-        sxx += a * a;
-        sxy += a * b;
-    }
-    let d = k * sxx - sx * sx;
-    (d > 0.0).then(|| (k * sxy - sx * sy) / d)
+    crate::cases::analysis::line_slope(points.iter().map(|&(n, t)| (n.ln(), t.ln())))
 }
 
 /// Measure every method on the uniform layout over [`CHART_NS`]; `progress` gets each result as it comes.

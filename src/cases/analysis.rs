@@ -97,6 +97,25 @@ pub fn zero_crossing_height(t: &[f64], eta: &[f64], t0: f64, t1: f64) -> Option<
     (!heights.is_empty()).then(|| heights.iter().sum::<f64>() / heights.len() as f64)
 }
 
+/// Least-squares slope of a line through `(x, y)` points; `None` for fewer than two distinct x.
+pub fn line_slope(points: impl IntoIterator<Item = (f64, f64)>) -> Option<f64> {
+    let (mut k, mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (a, b) in points {
+        k += 1.0;
+        sx += a;
+        sy += b;
+        sxx += a * a;
+        sxy += a * b;
+    }
+    let d = k * sxx - sx * sx;
+    (d > 0.0).then(|| (k * sxy - sx * sy) / d)
+}
+
+/// Least-squares slope of ln y against x (y floored at 1e-12, so that a dead gauge gives a steep slope, not NaN).
+pub fn log_slope(x: &[f64], y: &[f64]) -> f64 {
+    line_slope(x.iter().zip(y).map(|(&a, &b)| (a, b.max(1e-12).ln()))).unwrap_or(f64::NAN)
+}
+
 /// Crest time (s, parabola through the highest sample and its neighbours) and crest elevation of a record.
 pub fn crest(t: &[f64], eta: &[f64]) -> (f64, f64) {
     let i = (1..eta.len().saturating_sub(1))
@@ -184,5 +203,13 @@ mod tests {
         let hz = zero_crossing_height(&t, &e1, 0.0, 4.0).unwrap();
         // At one point the reflection modulates the height by up to ±2 a_R; the bound harmonic does not change it.
         assert!((hz - 2.0 * ai).abs() <= 2.0 * ar + 1e-4, "{hz}");
+    }
+
+    #[test]
+    fn log_slope_recovers_an_exponential_decay() {
+        let x = [2.0f64, 2.35, 2.7, 3.0, 3.5];
+        let y: Vec<f64> = x.iter().map(|&x| 0.1 * (-0.03 * x).exp()).collect();
+        assert!((log_slope(&x, &y) + 0.03).abs() < 1e-12);
+        assert!(log_slope(&x, &[0.1, 0.1, 0.0, 0.1, 0.1]).is_finite());
     }
 }
