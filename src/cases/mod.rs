@@ -6,7 +6,7 @@ pub mod analysis;
 
 use crate::scene::Scene;
 use crate::sph::paddle::dispersion_k;
-use crate::sph::{ProbeKind, SimError};
+use crate::sph::{Flume, ProbeKind, SimError};
 use analysis::*;
 use std::path::{Path, PathBuf};
 
@@ -38,6 +38,16 @@ pub fn sample(
     dt_out: f64,
     t_end: f64,
 ) -> Result<(Vec<f64>, Vec<Vec<f64>>, u64), SimError> {
+    sample_with(scene, dt_out, t_end, |_| {})
+}
+
+/// [`sample`], handing the flume to `at_sample` after each sample, for measures that no probe kind makes.
+pub fn sample_with(
+    scene: &Scene,
+    dt_out: f64,
+    t_end: f64,
+    mut at_sample: impl FnMut(&Flume),
+) -> Result<(Vec<f64>, Vec<Vec<f64>>, u64), SimError> {
     let mut flume = scene.flume();
     let mut t = vec![];
     let mut cols = vec![vec![]; scene.probes.len()];
@@ -49,6 +59,7 @@ pub fn sample(
         for (c, v) in cols.iter_mut().zip(o.values) {
             c.push(v);
         }
+        at_sample(&flume);
     }
     Ok((t, cols, flume.stats().steps))
 }
@@ -263,11 +274,28 @@ pub struct Regular {
     /// Stokes third order's celerity at the measured amplitude, and the error against it (reported only).
     pub celerity_stokes3_m_s: f64,
     pub celerity_error_stokes3: f64,
+    /// Mean horizontal velocity of the water well below the trough (below d − H) between the first and last
+    /// incident gauges over the incident window (m/s): in a closed flume the waves' mass transport returns as a
+    /// current under them, which carries the wave back. Beside it the theory's `−Q/d`, Q = ω a²/(2 tanh kd)
+    /// (linear Stokes drift, a the measured amplitude).
+    pub mean_current_m_s: f64,
+    pub return_current_theory_m_s: f64,
+    /// The current as the wave feels it, weighted by `cosh 2k(z + d)` over the water that stays wet (below d −
+    /// H/2), after Stewart & Joshi (1974): the mean current is sheared (weaker under the trough), and the wave's
+    /// Doppler shift is k times this weighted mean. The celerity relative to it, against Stokes third order, is
+    /// the solver's own dispersion error (reported only).
+    pub wave_weighted_current_m_s: f64,
+    pub celerity_error_stokes3_relative_to_current: f64,
     /// Mean zero-crossing height at each incident gauge (m), and the worst relative error against the target.
     pub heights_m: Vec<f64>,
     pub height_error: f64,
     /// Height lost per wavelength (relative), from a fit of ln H against x.
     pub decay_per_wavelength: f64,
+    /// Twice the first harmonic's amplitude at each incident gauge (m), and the height it loses per wavelength
+    /// (the same fit). Unlike the zero-crossing height it leaves out the free second harmonic's beating with the
+    /// bound one, which modulates the train along the flume.
+    pub first_harmonic_heights_m: Vec<f64>,
+    pub decay_per_wavelength_first_harmonic: f64,
     pub wavelength_m: f64,
     /// Mean second-harmonic amplitude (m) against Stokes second order, and the relative error.
     pub second_harmonic_m: f64,
@@ -313,13 +341,41 @@ pub fn regular(
     let k = dispersion_k(omega, d, G);
     let wavelength = 2.0 * std::f64::consts::PI / k;
     let t_end = incident_window_s.1.max(reflection_window_s.1);
-    let (t, cols, steps) = sample(scene, 0.01, t_end)?;
     let xs: Vec<f64> = scene
         .probes
         .iter()
         .map(|p| p.location().0.unwrap_or(0.0))
         .collect();
     let (t0, t1) = incident_window_s;
+    let (x_first, x_last) = (xs[0].min(xs[n_inc - 1]), xs[0].max(xs[n_inc - 1]));
+    let still = scene.geometry.still_level_m();
+    let (mut current_sum, mut current_n) = (0.0, 0usize);
+    let mut weighted_sum = 0.0;
+    let (t, cols, steps) = sample_with(scene, 0.01, t_end, |f| {
+        if !(t0..=t1).contains(&f.time()) {
+            return;
+        }
+        let p = f.particles();
+        let (mut su, mut n, mut suw, mut sw) = (0.0, 0usize, 0.0, 0.0);
+        for i in p.n_boundary..p.len() {
+            if (x_first..=x_last).contains(&p.x[i]) && p.y[i] < still - 0.5 * h {
+                let w = (2.0 * k * p.y[i]).cosh();
+                suw += w * p.vx[i];
+                sw += w;
+                if p.y[i] < still - h {
+                    su += p.vx[i];
+                    n += 1;
+                }
+            }
+        }
+        if n > 0 {
+            current_sum += su / n as f64;
+            weighted_sum += suw / sw;
+            current_n += 1;
+        }
+    })?;
+    let mean_current = current_sum / current_n.max(1) as f64;
+    let weighted_current = weighted_sum / current_n.max(1) as f64;
     let inc: Vec<[Complex; 2]> = cols[..n_inc]
         .iter()
         .map(|e| harmonics(&t, e, omega, t0, t1))
@@ -345,16 +401,8 @@ pub fn regular(
             .map(|&x| (x - h) / h)
             .fold(0.0f64, |m, e| if e.abs() > m.abs() { e } else { m });
     let nf = n_inc as f64;
-    let (mx, my) = (
-        xs[..n_inc].iter().sum::<f64>() / nf,
-        heights.iter().map(|x| x.max(1e-12).ln()).sum::<f64>() / nf,
-    );
-    let slope = xs[..n_inc]
-        .iter()
-        .zip(&heights)
-        .map(|(x, hh)| (x - mx) * (hh.max(1e-12).ln() - my))
-        .sum::<f64>()
-        / xs[..n_inc].iter().map(|x| (x - mx).powi(2)).sum::<f64>();
+    let first_harmonic_heights: Vec<f64> = inc.iter().map(|z| 2.0 * cabs(z[0])).collect();
+    let decay = |hs: &[f64]| 1.0 - (log_slope(&xs[..n_inc], hs) * wavelength).exp();
     // Stokes third order (e.g. Dean & Dalrymple 1991; ω² carries twice this factor): a wave of amplitude a runs faster than linear theory
     // by (ka)²(9 − 8 cosh² kd + 8 cosh⁴ kd)/(16 sinh⁴ kd), about (ka)²/2 in deep water; a from the mean measured
     // height. Reported beside the linear target, which the tests assert.
@@ -362,6 +410,8 @@ pub fn regular(
     let (ch2, sh4) = ((k * d).cosh().powi(2), (k * d).sinh().powi(4));
     let c_stokes3 = c_theory
         * (1.0 + (k * a_measured).powi(2) * (9.0 - 8.0 * ch2 + 8.0 * ch2 * ch2) / (16.0 * sh4));
+    let return_current = -omega * a_measured * a_measured / (2.0 * (k * d).tanh() * d);
+    let c_relative = c - weighted_current;
     let sigma = (k * d).tanh();
     let a2_stokes = k * h * h / 16.0 * (3.0 - sigma * sigma) / sigma.powi(3);
     let a2 = inc.iter().map(|z| cabs(z[1])).sum::<f64>() / nf;
@@ -375,9 +425,15 @@ pub fn regular(
         celerity_error: (c - c_theory) / c_theory,
         celerity_stokes3_m_s: c_stokes3,
         celerity_error_stokes3: (c - c_stokes3) / c_stokes3,
+        mean_current_m_s: mean_current,
+        return_current_theory_m_s: return_current,
+        wave_weighted_current_m_s: weighted_current,
+        celerity_error_stokes3_relative_to_current: (c_relative - c_stokes3) / c_stokes3,
+        decay_per_wavelength: decay(&heights),
+        decay_per_wavelength_first_harmonic: decay(&first_harmonic_heights),
         heights_m: heights,
+        first_harmonic_heights_m: first_harmonic_heights,
         height_error,
-        decay_per_wavelength: 1.0 - (slope * wavelength).exp(),
         wavelength_m: wavelength,
         second_harmonic_m: a2,
         second_harmonic_stokes_m: a2_stokes,
