@@ -339,13 +339,14 @@ fn regular_waves_celerity_height_harmonics_and_decay() {
     assert_met(missed);
 }
 
-/// The decay guard at H/dx = 10 (dx = 0.01 m). Measured without particle shifting (the scene had none until
-/// 2026-12-18; not rerun with it) (2026-12-13, 2 threads, 3,107 s): 1.69 % lost per
-/// wavelength (met); beside it, not asserted here, celerity +2.62 % (+0.72 % against Stokes third order), heights
+/// The decay guard at H/dx = 10 (dx = 0.01 m). Last measured without particle shifting (the scene had none until
+/// 2026-12-18) and on the zero-crossing heights, before the guard read the first harmonic (2026-12-13, 2 threads,
+/// 3,107 s): 1.69 % lost per wavelength (met); a rerun with the scene's shifting and the first-harmonic guard
+/// did not finish on 2026-12-18; beside it, not asserted here, celerity +2.62 % (+0.72 % against Stokes third order), heights
 /// 0.0940 … 0.0932 m (worst −6.8 %), second harmonic −13 %, Kr 2.1 %.
 /// Run: `cargo test --test validation -- --ignored regular_waves_decay_at_h_over_dx_10 --nocapture`.
 #[test]
-#[ignore = "met (1.69 %/L), but about 52 min on 2 cores"]
+#[ignore = "last met at 1.69 %/L (zero-crossing, without shifting; not rerun since); about 66 min on 2 cores"]
 fn regular_waves_decay_at_h_over_dx_10() {
     assert_met(decay_guard_missed(&regular_run(0.01)).into_iter().collect());
 }
