@@ -76,16 +76,7 @@ pub fn harmonics(t: &[f64], eta: &[f64], omega: f64, t0: f64, t1: f64) -> [Compl
 /// Mean crest-to-trough height of the whole waves (between zero up-crossings of η − mean) in `[t0, t1]`;
 /// `None` without a whole wave.
 pub fn zero_crossing_height(t: &[f64], eta: &[f64], t0: f64, t1: f64) -> Option<f64> {
-    let idx: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= t0 && t[i] <= t1).collect();
-    if idx.is_empty() {
-        return None;
-    }
-    let mean = idx.iter().map(|&i| eta[i]).sum::<f64>() / idx.len() as f64;
-    let ups: Vec<usize> = idx
-        .windows(2)
-        .filter(|w| eta[w[0]] - mean < 0.0 && eta[w[1]] - mean >= 0.0)
-        .map(|w| w[1])
-        .collect();
+    let (_, ups) = up_crossings(t, eta, t0, t1)?;
     let heights: Vec<f64> = ups
         .windows(2)
         .map(|w| {
@@ -95,6 +86,37 @@ pub fn zero_crossing_height(t: &[f64], eta: &[f64], t0: f64, t1: f64) -> Option<
         })
         .collect();
     (!heights.is_empty()).then(|| heights.iter().sum::<f64>() / heights.len() as f64)
+}
+
+/// The mean of η over the samples in `[t0, t1]`, and the index of the sample just after each up-crossing of
+/// η − mean there; `None` without a sample.
+fn up_crossings(t: &[f64], eta: &[f64], t0: f64, t1: f64) -> Option<(f64, Vec<usize>)> {
+    let idx: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= t0 && t[i] <= t1).collect();
+    if idx.is_empty() {
+        return None;
+    }
+    let mean = idx.iter().map(|&i| eta[i]).sum::<f64>() / idx.len() as f64;
+    let ups = idx
+        .windows(2)
+        .filter(|w| eta[w[0]] - mean < 0.0 && eta[w[1]] - mean >= 0.0)
+        .map(|w| w[1])
+        .collect();
+    Some((mean, ups))
+}
+
+/// Mean period (s) of the whole waves in `[t0, t1]`: the span between the first and last zero up-crossings of
+/// η − mean (each placed by linear interpolation between samples) over the number of waves; `None` without a
+/// whole wave.
+pub fn zero_crossing_period(t: &[f64], eta: &[f64], t0: f64, t1: f64) -> Option<f64> {
+    let (mean, ups) = up_crossings(t, eta, t0, t1)?;
+    let at = |i: usize| {
+        let (a, b) = (eta[i - 1] - mean, eta[i] - mean);
+        t[i - 1] + (t[i] - t[i - 1]) * (-a) / (b - a)
+    };
+    match (ups.first(), ups.last()) {
+        (Some(&f), Some(&l)) if ups.len() >= 2 => Some((at(l) - at(f)) / (ups.len() - 1) as f64),
+        _ => None,
+    }
 }
 
 /// Least-squares slope of a line through `(x, y)` points; `None` for fewer than two distinct x.
@@ -181,6 +203,21 @@ pub fn best_gate_shift(sim: &[(f64, f64)], exp: &[(f64, f64)]) -> (f64, f64, f64
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn zero_crossing_period_and_height_of_a_sampled_sine() {
+        let (period, a) = (0.93, 0.02);
+        let t: Vec<f64> = (0..=2000).map(|i| 0.005 * i as f64).collect();
+        let eta: Vec<f64> = t
+            .iter()
+            .map(|&t| 0.01 + a * (2.0 * std::f64::consts::PI * t / period + 0.3).sin())
+            .collect();
+        let p = zero_crossing_period(&t, &eta, 1.0, 10.0).unwrap();
+        assert!((p - period).abs() < 1e-5 * period, "period {p}");
+        let h = zero_crossing_height(&t, &eta, 1.0, 10.0).unwrap();
+        assert!((h - 2.0 * a).abs() < 1e-3 * a, "height {h}");
+        assert_eq!(zero_crossing_period(&t, &eta, 1.0, 1.5), None);
+    }
 
     #[test]
     fn harmonic_fit_and_two_gauge_method_recover_a_synthetic_wave() {
