@@ -95,6 +95,9 @@ pub struct Flume {
     paddle_scale: Vec<f64>,
     /// Fastest paddle speed seen (m/s), for the neighbour-list margin.
     paddle_speed: f64,
+    /// Horizontal acceleration of each boundary particle (m/s²) at the last [`Flume::move_paddle`]: non-zero on
+    /// the paddle only, where Adami walls need it (their eq. 27 extrapolates with g − a_w).
+    wall_ax: Vec<f64>,
     /// External commands, when they drive the paddle instead of `drive`.
     commands: Option<CommandDrive>,
 }
@@ -152,6 +155,7 @@ impl Flume {
             paddle_rest_x: Vec::new(),
             paddle_scale: Vec::new(),
             paddle_speed: 0.0,
+            wall_ax: vec![0.0; ps.n_boundary],
             commands: None,
             params,
             geometry,
@@ -230,12 +234,22 @@ impl Flume {
             return;
         }
         let PaddleState { x_m, u_m_s } = self.drive_at(t_s);
+        // The drive gives position and velocity only (it is C¹, not C²): the acceleration by a backward
+        // difference, which reads no later than `t_s`, where an external command's path is already fixed.
+        const EPS_S: f64 = 1e-6;
+        let t0 = (t_s - EPS_S).max(0.0);
+        let a_m_s2 = if t_s > t0 {
+            (u_m_s - self.drive_at(t0).u_m_s) / (t_s - t0)
+        } else {
+            0.0
+        };
         let mut fastest = 0.0f64;
         for (k, &i) in self.paddle_idx.iter().enumerate() {
             let c = self.paddle_scale[k];
             self.ps.x[i as usize] = self.paddle_rest_x[k] + c * x_m;
             self.ps.vx[i as usize] = c * u_m_s;
             self.ps.vy[i as usize] = 0.0;
+            self.wall_ax[i as usize] = c * a_m_s2;
             fastest = fastest.max(c);
         }
         self.paddle_speed = self.paddle_speed.max(fastest * u_m_s.abs());
@@ -616,9 +630,11 @@ impl Flume {
             }
             return;
         }
-        // Adami et al. (2012), static wall: p_w = Σ_f (p_f + ρ_f g·(r_w − r_f)) W_wf / Σ_f W_wf.
+        // Adami et al. (2012), eq. 27: p_w = Σ_f (p_f + ρ_f (g − a_w)·(r_w − r_f)) W_wf / Σ_f W_wf, a_w the
+        // wall's acceleration (the paddle's; 0 elsewhere).
         let kernel = *self.model.kernel();
         let [gx, gy] = self.params.gravity_m_s2;
+        let wall_ax = &self.wall_ax;
         let nl = &self.nl;
         let (x, y, rho_f, p_f) = (&ps.x, &ps.y, &ps.rho, &ps.p);
         let mut wall_p = std::mem::take(&mut self.scratch_f);
@@ -636,7 +652,7 @@ impl Flume {
                     }
                     let (dx, dy) = (x[w] - x[f], y[w] - y[f]);
                     let wgt = kernel.w((dx * dx + dy * dy).sqrt());
-                    num += wgt * (p_f[f] + rho_f[f] * (gx * dx + gy * dy));
+                    num += wgt * (p_f[f] + rho_f[f] * ((gx - wall_ax[w]) * dx + gy * dy));
                     den += wgt;
                 }
                 *pw = if den > 0.0 { (num / den).max(0.0) } else { 0.0 };
@@ -645,8 +661,9 @@ impl Flume {
         self.scratch_f = wall_p;
         for i in ne..nb {
             let j = ps.mirror_parent[i] as usize;
+            let ax = gx - self.wall_ax[j];
             ps.p[i] =
-                (ps.p[j] + rho0 * (gx * (ps.x[i] - ps.x[j]) + gy * (ps.y[i] - ps.y[j]))).max(0.0);
+                (ps.p[j] + rho0 * (ax * (ps.x[i] - ps.x[j]) + gy * (ps.y[i] - ps.y[j]))).max(0.0);
         }
         for i in 0..nb {
             ps.rho[i] = self.params.density_at(ps.p[i]);
@@ -1072,6 +1089,47 @@ mod tests {
         }
         // Pushing into the water raises the force.
         assert!(f.observe(&s.probes).values[0] > force);
+    }
+
+    /// Adami walls extrapolate with g − a_w: the paddle's particles carry the drive's acceleration at each stage
+    /// (here a constant 2 m/s², so the backward difference is exact to rounding) and fixed walls none.
+    #[test]
+    fn adami_walls_carry_the_paddles_acceleration_and_only_it() {
+        struct Accelerating(f64);
+        impl PaddleDrive for Accelerating {
+            fn at(&self, t_s: f64) -> PaddleState {
+                PaddleState {
+                    x_m: 0.5 * self.0 * t_s * t_s,
+                    u_m_s: self.0 * t_s,
+                }
+            }
+        }
+        let a = 2.0;
+        let s = Scene::from_text(
+            Path::new("tank.toml"),
+            "[run]\nend_time_s = 0.1\n[sph]\ndx_m = 0.01\n[sph.boundary]\nmethod = \"mirror_particles\"\nwall_pressure = \"adami2012\"\n\
+             [tank]\nlength_m = 1.0\nheight_m = 0.3\n[paddle]\nx_rest_m = 0.1\n\
+             [[fluid]]\nx_m = 0.1\nwidth_m = 0.9\nheight_m = 0.15\n",
+            &[],
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        let mut f = s.flume();
+        f.set_paddle_drive(Box::new(Accelerating(a)));
+        for t in [0.003, 0.01] {
+            f.advance_to(t).unwrap();
+            for i in 0..f.ps.n_boundary {
+                let want = if f.ps.boundary_kind[i] == ParticleKind::Paddle {
+                    a
+                } else {
+                    0.0
+                };
+                assert!(
+                    (f.wall_ax[i] - want).abs() < 1e-6,
+                    "a_w {} at {i}",
+                    f.wall_ax[i]
+                );
+            }
+        }
     }
 
     #[test]

@@ -106,11 +106,16 @@ pub enum BoundaryMethod {
 #[serde(rename_all = "snake_case")]
 pub enum WallPressure {
     /// From their own continuity equation and the equation of state, as fluid; density floored at ρ0.
-    /// Mirrors copy the wall particle's pressure.
+    /// Mirrors copy the wall particle's pressure. Such walls are stiff where water moves along them: at dx =
+    /// 0.02 m the first sloshing mode of `sloshing_mode1.toml` runs 4.9 % fast, as if the tank were 1.9 h
+    /// narrower, and the regular wave 0.8 % fast (measured 2026-12-18).
     #[default]
     Continuity,
-    /// Extrapolated from the neighbouring fluid with the hydrostatic term (Adami, Hu & Adams 2012, eq. 27),
-    /// floored at 0; mirrors carry it on hydrostatically, `p_w + ρ0 g·(r_m − r_w)`.
+    /// Extrapolated from the neighbouring fluid with the hydrostatic and inertial term (Adami, Hu & Adams 2012,
+    /// eq. 27: `g − a_w`, a_w the paddle's acceleration on its particles, 0 on fixed walls), floored at 0;
+    /// mirrors carry it on the same way, `p_w + ρ0 (g − a_w)·(r_m − r_w)`. The regular-wave and sloshing scenes'
+    /// choice; not the wall run-up's, where the thin sheet of water climbs the wall too high with it (R/d +5.2 %
+    /// and +9.5 % of Su & Mirie at H/d = 0.4 and 0.5, against +4.7 % and +2.2 % with continuity walls).
     Adami2012,
 }
 
