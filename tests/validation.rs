@@ -298,22 +298,22 @@ fn sponge_reflects_under_10_percent_of_the_regular_wave() {
     );
 }
 
-/// The regular wave's own targets at H/dx = 5. Measured (2026-12-18, the scene's Wendland C2 h = 2 dx, α = 0 and
-/// particle shifting A = 4): celerity +2.24 % (missed, ±2 %). Stokes third order at the measured amplitude runs
-/// 2.0 % faster than linear (+0.19 % against it), but the flume's return current, measured −0.0119 m/s below
-/// d − H (theory −0.0118 m/s), carries the wave back: weighted as the wave feels it (weaker under the trough)
-/// it is −0.0090 m/s, and relative to it the wave runs **+0.76 %** faster than Stokes third order; a solver
-/// without that error would read +1.3 … 1.5 % against linear. Height
-/// 0.0997 m at 2 m falling to 0.0971 m at 3.5 m (zero-crossing, worst −2.9 %, met, ±5 %); first harmonic 2|a₁|
-/// 0.0974 … 0.0953 m, losing **1.70 %** per wavelength (guard < 2 % met; the zero-crossing heights' fit gives
-/// 3.26 %), second harmonic +3 % of Stokes (within ±25 %), Kr 1.3 %. Shifting with A = 2: +2.09 %, −4.7 %,
-/// 4.47 % per wavelength (zero-crossing), +2 %. Without shifting (the scene until 2026-12-18): +2.87 %, −8.9 %,
-/// 2.67 % per wavelength (zero-crossing), −11 %; with α = 0.01 as well: +3.35 %, −15.6 %, 6.0 %, −22 %; with the
-/// cubic spline at h = 1.3 dx and α = 0.01: +5.4 %, −38 %, 16.5 %, −54 %. With Antuono's δ-SPH instead of
-/// Fourtakas's, no shifting (2026-12-14): +2.99 %, −7.4 %, 2.53 %, −8 %, at 1.8× the cost (BENCHMARKS.md). See
-/// the H/dx = 10 and 20 guards.
+/// The regular wave's own targets at H/dx = 5. Measured (2026-12-18, the scene's Wendland C2 h = 2 dx, α = 0,
+/// particle shifting A = 4 and Adami walls; 547 s on 2 threads): celerity **+1.43 %** of linear (met, ±2 %).
+/// Stokes third order at the measured amplitude runs 2.0 % faster than linear, but the flume's return current,
+/// −0.0124 m/s below d − H (theory −0.0116 m/s), −0.0068 m/s weighted as the wave feels it (weaker under the
+/// trough), carries the wave back: relative to it the wave runs −0.14 % against Stokes third order. Height
+/// 0.0981 m at 2 m, 0.0974 m at 3.5 m (zero-crossing, worst −3.0 %, met, ±5 %); first harmonic 2|a₁| 0.0957 …
+/// 0.0953 m, losing **0.45 %** per wavelength (guard < 2 % met; zero-crossing 0.92 %), second harmonic −4 % of
+/// Stokes (within ±25 %), Kr 0.6 %. With the seed's continuity walls: +2.24 % (missed; +0.76 % against Stokes
+/// third order relative to the current), −2.9 %, 1.70 % per wavelength, +3 %, Kr 1.3 %. Continuity walls and
+/// shifting A = 2: +2.09 %, −4.7 %, 4.47 % per wavelength (zero-crossing), +2 %. Without shifting: +2.87 %,
+/// −8.9 %, 2.67 % per wavelength (zero-crossing), −11 %; with α = 0.01 as well: +3.35 %, −15.6 %, 6.0 %, −22 %;
+/// with the cubic spline at h = 1.3 dx and α = 0.01: +5.4 %, −38 %, 16.5 %, −54 %. With Antuono's δ-SPH
+/// instead of Fourtakas's, no shifting (2026-12-14): +2.99 %, −7.4 %, 2.53 %, −8 %, at 1.8× the cost
+/// (BENCHMARKS.md). It shares its run with the sponge test, so it costs CI nothing more. See the H/dx = 10 and
+/// 20 guards.
 #[test]
-#[ignore = "target missed at H/dx = 5 (celerity +2.24 % of linear; +0.76 % against Stokes third order relative to the return current); about 10 min"]
 fn regular_waves_celerity_height_harmonics_and_decay() {
     let r = regular_h_over_dx_5();
     let mut missed = vec![];
@@ -339,14 +339,14 @@ fn regular_waves_celerity_height_harmonics_and_decay() {
     assert_met(missed);
 }
 
-/// The decay guard at H/dx = 10 (dx = 0.01 m). Last measured without particle shifting (the scene had none until
-/// 2026-12-18) and on the zero-crossing heights, before the guard read the first harmonic (2026-12-13, 2 threads,
+/// The decay guard at H/dx = 10 (dx = 0.01 m). Last measured without particle shifting and with continuity walls
+/// (the scene had neither until 2026-12-18) and on the zero-crossing heights, before the guard read the first harmonic (2026-12-13, 2 threads,
 /// 3,107 s): 1.69 % lost per wavelength (met); a rerun with the scene's shifting and the first-harmonic guard
 /// did not finish on 2026-12-18; beside it, not asserted here, celerity +2.62 % (+0.72 % against Stokes third order), heights
 /// 0.0940 … 0.0932 m (worst −6.8 %), second harmonic −13 %, Kr 2.1 %.
 /// Run: `cargo test --test validation -- --ignored regular_waves_decay_at_h_over_dx_10 --nocapture`.
 #[test]
-#[ignore = "last met at 1.69 %/L (zero-crossing, without shifting; not rerun since); about 66 min on 2 cores"]
+#[ignore = "last met at 1.69 %/L (zero-crossing, without shifting, continuity walls; not rerun since); about 66 min on 2 cores"]
 fn regular_waves_decay_at_h_over_dx_10() {
     assert_met(decay_guard_missed(&regular_run(0.01)).into_iter().collect());
 }
@@ -362,6 +362,41 @@ fn regular_waves_decay_at_h_over_dx_20() {
     );
 }
 
+/// The first sloshing mode of a closed tank (sloshing_mode1.toml: W = 0.78 m, d = 0.65 m, kd = 2.62, dx =
+/// 0.02 m, 1,268 fluid particles) against linear dispersion ω² = g k tanh kd, k = π/W: the mean zero up-crossing
+/// period of the free oscillation (4 to 12 s, eight waves) at both gauges within 1 %. Linear theory leaves out the
+/// amplitude's own correction, of order (ka)²/8 (0.1 % at the measured ka ≈ 0.1). A check on the walls: with
+/// the seed's continuity walls the periods are −4.87 / −5.12 % (measured 2026-12-18), as if the tank were 1.9 h
+/// narrower; with the scene's Adami walls −0.28 / −0.74 % (52 s on 2 threads).
+#[test]
+fn sloshing_tank_first_mode_period_matches_linear_theory() {
+    let r = cases::sloshing(&shipped("sloshing_mode1.toml", &[]), 4.0)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let pct = |v: &[f64]| {
+        v.iter()
+            .map(|e| format!("{:+.2} %", 100.0 * e))
+            .collect::<Vec<_>>()
+            .join(" / ")
+    };
+    println!(
+        "sloshing, first mode (kd = {:.2}): periods {:?} s against linear theory's {:.4} s ({}); amplitudes {:?} m; {} steps",
+        r.kd,
+        r.periods_s.iter().map(|p| (p * 1e4).round() / 1e4).collect::<Vec<_>>(),
+        r.period_theory_s,
+        pct(&r.period_errors),
+        r.amplitudes_m.iter().map(|a| (a * 1e4).round() / 1e4).collect::<Vec<_>>(),
+        r.steps
+    );
+    assert_met(
+        r.period_errors
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| !(e.abs() <= 0.01))
+            .map(|(i, e)| format!("gauge {i}: period {:+.2} % (target ±1 %)", 100.0 * e))
+            .collect(),
+    );
+}
+
 /// Solitary-wave run-up on a vertical wall (seed §4.1; d = 0.2 m) for H/d = 0.1 … 0.5 against Su & Mirie (1980)
 /// third order, `R/d = 2ε + ε²/2 + 3ε³/4` (shared/reference/wall_runup/vertical_wall_runup_table.csv), within 5 %.
 /// dx = 0.005 m as the scene (H/dx = 4 … 20); the wall stands 1.15 m from the paddle instead of 2 m so that the
@@ -370,7 +405,8 @@ fn regular_waves_decay_at_h_over_dx_20() {
 /// at t = 1.61 s). Measured (2026-12-13, the scene's Wendland C2 at h = 2 dx, α = 0): +0.1 / −1.5 / +0.7 / +4.7 /
 /// +2.2 % for H/d = 0.1 … 0.5, all met (1,352 s on 1 thread beside another run). With the cubic spline at
 /// h = 1.3 dx and α = 0.01 (the scene before): −1.8 / +0.5 / +2.3 / +4.2 / +15.2 %, the crest running up the
-/// wall at H/d = 0.5 in a tongue a few h wide.
+/// wall at H/d = 0.5 in a tongue a few h wide. With the regular-wave scene's Adami walls (2026-12-18): +1.0 / −1.5
+/// / +1.1 / +5.2 / +9.5 %, missed at 0.4 and 0.5, so the scene keeps continuity walls.
 #[test]
 fn wall_runup_matches_su_mirie_for_h_over_d_0_1_to_0_5() {
     let d = 0.2;
