@@ -161,6 +161,8 @@ fn still_water_bed_pressure_is_rho_g_h_and_particles_stay_still() {
 /// Measured (2026-12-14) with the scene's α = 0 and c0 = 28 m/s: celerity +0.55 % (met), height loss 2.19 % over
 /// 2 m (met), profile RMS 1.7 % of H, crest 23 mm ahead of theory's position at 4 s. With the default c0 =
 /// 10.8 m/s: +0.55 %, 3.75 % (missed), 2.4 %; with that c0 and α = 0.01: −0.57 %, 6.4 %, 3.7 %, 4 mm behind.
+/// With the regular-wave scene's Adami walls (2026-12-18): +0.80 %, 2.05 %, 1.9 %, 21 mm ahead: met, no clear
+/// gain, so the scene keeps continuity walls.
 /// About 12 min on 2 cores, so not in CI.
 /// Run: `cargo test --test validation -- --ignored solitary --nocapture`.
 #[test]
