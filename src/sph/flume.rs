@@ -1527,21 +1527,28 @@ mod tests {
 
     #[test]
     fn a_restored_state_continues_bit_identically() {
-        // Prescribed drive: a solitary-wave paddle, saved mid-stroke (between neighbour rebuilds).
-        let s = tank_scene(
-            0.1,
-            0.1,
-            "[paddle]\nx_rest_m = 0.1\nmotion = { method = \"solitary_goring1978\", wave_height_m = 0.03 }\n",
-        );
-        let mut a = s.flume();
-        a.advance_to(0.123).unwrap();
-        let snap = a.save_state();
-        a.advance_to(0.25).unwrap();
-        let mut b = s.flume();
-        b.restore_state(&snap).unwrap();
-        assert_eq!(b.time(), 0.123);
-        b.advance_to(0.25).unwrap();
-        same_bits(&a, &b);
+        // Prescribed drive: a solitary-wave paddle, saved mid-stroke (between neighbour rebuilds); with the seed's
+        // walls and with Adami's, whose paddle acceleration is recomputed, not saved.
+        for walls in [
+            "",
+            "[sph.boundary]\nmethod = \"mirror_particles\"\nwall_pressure = \"adami2012\"\n",
+        ] {
+            let s = tank_scene(
+                0.1,
+                0.1,
+                &format!("[paddle]\nx_rest_m = 0.1\nmotion = {{ method = \"solitary_goring1978\", wave_height_m = 0.03 }}\n{walls}"),
+            );
+            assert_eq!(walls.is_empty(), s.params.boundary.boundary_continuity());
+            let mut a = s.flume();
+            a.advance_to(0.123).unwrap();
+            let snap = a.save_state();
+            a.advance_to(0.25).unwrap();
+            let mut b = s.flume();
+            b.restore_state(&snap).unwrap();
+            assert_eq!(b.time(), 0.123);
+            b.advance_to(0.25).unwrap();
+            same_bits(&a, &b);
+        }
 
         // Commands: the knots travel with the state.
         let limits = CommandLimits {
