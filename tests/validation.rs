@@ -342,10 +342,10 @@ fn regular_waves_celerity_height_harmonics_and_decay() {
 }
 
 /// The decay guard at H/dx = 10 (dx = 0.01 m). Last measured without particle shifting and with continuity walls
-/// (the scene had neither until 2026-12-18) and on the zero-crossing heights, before the guard read the first harmonic (2026-12-13, 2 threads,
-/// 3,107 s): 1.69 % lost per wavelength (met); a rerun with the scene's shifting and the first-harmonic guard
-/// did not finish on 2026-12-18; beside it, not asserted here, celerity +2.62 % (+0.72 % against Stokes third order), heights
-/// 0.0940 … 0.0932 m (worst −6.8 %), second harmonic −13 %, Kr 2.1 %.
+/// (the scene had neither until 2026-12-18) and on the zero-crossing heights, before the guard read the first
+/// harmonic (2026-12-13, 2 threads, 3,107 s): 1.69 % lost per wavelength (met); a rerun with the scene's shifting
+/// and the first-harmonic guard did not finish on 2026-12-18; beside it, not asserted here, celerity +2.62 %
+/// (+0.72 % against Stokes third order), heights 0.0940 … 0.0932 m (worst −6.8 %), second harmonic −13 %, Kr 2.1 %.
 /// Run: `cargo test --test validation -- --ignored regular_waves_decay_at_h_over_dx_10 --nocapture`.
 #[test]
 #[ignore = "last met at 1.69 %/L (zero-crossing, without shifting, continuity walls; not rerun since); about 66 min on 2 cores"]
