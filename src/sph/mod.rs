@@ -2,6 +2,7 @@
 
 pub mod error;
 pub mod flume;
+mod gather;
 pub mod kernel;
 pub mod methods;
 pub mod nnps;

@@ -2,6 +2,7 @@
 //! repulsion). Gather form: each particle sums over its own neighbour row, in row order, so results do not
 //! depend on the thread count.
 
+use super::gather;
 use super::kernel::{Kernel, KernelKind};
 use super::methods::{BoundaryMethod, DensityDiffusion};
 use super::nnps::NeighbourList;
@@ -585,35 +586,10 @@ fn row_sum<
     let ga = [a.grad_rho[0] as f64, a.grad_rho[1] as f64];
     let mut acc = [[0.0f64; LANES]; 4];
     for chunk in row.chunks(LANES) {
-        // Gather the chunk into one array per field (explicit gathers measured slower). Padding lanes hold
-        // particle a itself with no kind: dx = dy = 0 makes every one of their terms exactly zero.
+        // One array per field (see `gather`: whole cache lines transposed where AVX2 is present). Padding lanes
+        // hold particle a itself with no kind: dx = dy = 0 makes every one of their terms exactly zero.
         let mut b = [[0.0f64; LANES]; 11];
-        for l in 0..LANES {
-            let (s, fluid, rep) = match chunk.get(l) {
-                Some(&j) => {
-                    let j = j as usize;
-                    (
-                        state(j),
-                        (j >= n_boundary) as u8 as f64,
-                        (j < m.n_repulsive) as u8 as f64,
-                    )
-                }
-                None => (a, 0.0, 0.0),
-            };
-            b[0][l] = s.x;
-            b[1][l] = s.y;
-            b[2][l] = s.vx;
-            b[3][l] = s.vy;
-            b[4][l] = s.rho;
-            b[5][l] = s.p_over_rho2;
-            b[6][l] = s.inv_rho;
-            b[7][l] = fluid;
-            b[8][l] = rep;
-            if RENORM {
-                b[9][l] = s.grad_rho[0] as f64;
-                b[10][l] = s.grad_rho[1] as f64;
-            }
-        }
+        gather::gather(a, chunk, state, n_boundary, m.n_repulsive, RENORM, &mut b);
         let r0_sq = m.r0 * m.r0;
         let hydro = if m.hydrostatic_diffusion {
             m.rho0_over_c0_sq
