@@ -45,18 +45,17 @@ pub fn gather<'s, S: Fn(usize) -> &'s PairState>(
             return;
         }
     }
-    scalar(a, chunk, state, n_boundary, n_repulsive, renorm, b);
+    fields(a, chunk, state, renorm, b);
+    flags(chunk, n_boundary, n_repulsive, b);
 }
 
-/// The portable gather, lane by lane.
+/// The portable gather of the states' fields (rows 0–6, and 9–10 `renorm`), lane by lane.
 #[allow(clippy::needless_range_loop)] // lanes index several arrays at once
 #[inline(always)]
-fn scalar<'s, S: Fn(usize) -> &'s PairState>(
+fn fields<'s, S: Fn(usize) -> &'s PairState>(
     a: &PairState,
     chunk: &[u32],
     state: &S,
-    n_boundary: usize,
-    n_repulsive: usize,
     renorm: bool,
     b: &mut Lanes,
 ) {
@@ -76,7 +75,6 @@ fn scalar<'s, S: Fn(usize) -> &'s PairState>(
             b[10][l] = s.grad_rho[1] as f64;
         }
     }
-    flags(chunk, n_boundary, n_repulsive, b);
 }
 
 /// Rows 7 and 8: 1 for a fluid neighbour and for one of the repulsive wall particles, 0 otherwise and on padding.
@@ -208,15 +206,8 @@ mod tests {
                     renorm,
                     &mut fast,
                 );
-                scalar(
-                    &a,
-                    &chunk,
-                    &state,
-                    n_boundary,
-                    n_repulsive,
-                    renorm,
-                    &mut slow,
-                );
+                fields(&a, &chunk, &state, renorm, &mut slow);
+                flags(&chunk, n_boundary, n_repulsive, &mut slow);
                 let rows = if renorm { 11 } else { 9 };
                 for k in 0..rows {
                     for l in 0..LANES {
