@@ -341,21 +341,25 @@ fn regular_waves_celerity_height_harmonics_and_decay() {
     assert_met(missed);
 }
 
-/// The decay guard at H/dx = 10 (dx = 0.01 m). Last measured without particle shifting and with continuity walls
-/// (the scene had neither until 2026-12-18) and on the zero-crossing heights, before the guard read the first
-/// harmonic (2026-12-13, 2 threads, 3,107 s): 1.69 % lost per wavelength (met); a rerun with the scene's shifting
-/// and the first-harmonic guard did not finish on 2026-12-18; beside it, not asserted here, celerity +2.62 %
-/// (+0.72 % against Stokes third order), heights 0.0940 … 0.0932 m (worst −6.8 %), second harmonic −13 %, Kr 2.1 %.
+/// The decay guard at H/dx = 10 (dx = 0.01 m, 45,500 fluid particles), with the scene's methods (particle
+/// shifting A = 4, Adami walls). Measured 2026-12-18 (2 threads, 4,769 s, partly beside profiling on one core): the
+/// first harmonic 0.0927 / 0.0964 / 0.0953 / 0.0967 / 0.0940 m at 2.0 … 3.5 m, a fitted decay of **−1.02 %** per
+/// wavelength (it grows: met, < 2 %); zero-crossing −0.90 %. Beside it, not asserted here: celerity +0.41 % of
+/// linear (−1.03 % against Stokes third order relative to the weighted current −0.0089 m/s), zero-crossing heights
+/// 0.0961 … 0.0980 m (worst −3.9 %), second harmonic +5 % of Stokes, Kr 0.7 %. Without shifting and with
+/// continuity walls (2026-12-13, 3,107 s, the zero-crossing guard): 1.69 % per wavelength, celerity +2.62 %, worst
+/// height −6.8 %, second harmonic −13 %, Kr 2.1 %.
 /// Run: `cargo test --test validation -- --ignored regular_waves_decay_at_h_over_dx_10 --nocapture`.
 #[test]
-#[ignore = "last met at 1.69 %/L (zero-crossing, without shifting, continuity walls; not rerun since); about 66 min on 2 cores"]
+#[ignore = "met (first harmonic −1.02 %/L, 2026-12-18); about 80 min on 2 cores"]
 fn regular_waves_decay_at_h_over_dx_10() {
     assert_met(decay_guard_missed(&regular_run(0.01)).into_iter().collect());
 }
 
-/// The decay guard at H/dx = 20 (dx = 0.005 m): 8 × the H/dx = 10 run, some 7 h on 2 cores; not run here yet.
+/// The decay guard at H/dx = 20 (dx = 0.005 m, 182,000 fluid particles): 4 × the particles and 2 × the steps of
+/// the H/dx = 10 run, so some 9–10 h on 2 cores (8 × its 66–80 min); not run here yet.
 #[test]
-#[ignore = "about 7 h on 2 cores (estimated)"]
+#[ignore = "about 9–10 h on 2 cores (estimated: 8 × the H/dx = 10 run); never run"]
 fn regular_waves_decay_at_h_over_dx_20() {
     assert_met(
         decay_guard_missed(&regular_run(0.005))
