@@ -190,8 +190,9 @@ mod tests {
         let top = (f.ps.n_boundary..f.ps.len())
             .map(|i| f.ps.y[i])
             .fold(f64::MIN, f64::max);
-        let mut rng = SplitMix64(7);
         for i in f.ps.n_boundary..f.ps.len() {
+            // Drawn by particle id, so the disorder does not depend on the order the particles are stored in.
+            let mut rng = SplitMix64(7 + f.ps.id[i] as u64);
             if f.ps.y[i] < top - 2.5 * 0.01 {
                 f.ps.x[i] += 0.0015 * (2.0 * rng.next_f64() - 1.0);
                 f.ps.y[i] += 0.0015 * (2.0 * rng.next_f64() - 1.0);
@@ -221,6 +222,8 @@ mod tests {
         let before = rms(&g0, |k| deep(&f, k));
         let top_row: Vec<usize> = (nb..f.ps.len()).filter(|&i| f.ps.y[i] == top).collect();
         let x_top: Vec<f64> = top_row.iter().map(|&i| f.ps.x[i]).collect();
+        // By id: the rebuilds below re-sort the fluid, so an index names another particle afterwards.
+        let id_top: Vec<usize> = top_row.iter().map(|&i| f.ps.id[i] as usize).collect();
         for _ in 0..300 {
             f.shift(1e-3);
             f.rebuild_neighbours();
@@ -232,7 +235,6 @@ mod tests {
             "RMS |∇C| inside {before:.3} → {after:.3} 1/m"
         );
         // The top row: no net rise (its particles sit on the surface; a shift along −∇C would lift them).
-        let id_top: Vec<usize> = top_row.iter().map(|&i| f.ps.id[i] as usize).collect();
         let now = |id: usize| {
             (nb..f.ps.len())
                 .find(|&i| f.ps.id[i] as usize == id)
