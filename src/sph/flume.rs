@@ -958,7 +958,7 @@ mod tests {
         Flume::new(s.params, s.geometry)
     }
 
-    fn fluid_index_of_id(f: &Flume, id: u32) -> usize {
+    pub(super) fn fluid_index_of_id(f: &Flume, id: u32) -> usize {
         (f.ps.n_boundary..f.ps.len())
             .find(|&i| f.ps.id[i] == id)
             .unwrap()

@@ -166,7 +166,7 @@ impl Flume {
 
 #[cfg(test)]
 mod tests {
-    use super::super::tests::tank_scene;
+    use super::super::tests::{fluid_index_of_id, tank_scene};
     use super::*;
     use crate::sph::rng::SplitMix64;
 
@@ -223,7 +223,7 @@ mod tests {
         let top_row: Vec<usize> = (nb..f.ps.len()).filter(|&i| f.ps.y[i] == top).collect();
         let x_top: Vec<f64> = top_row.iter().map(|&i| f.ps.x[i]).collect();
         // By id: the rebuilds below re-sort the fluid, so an index names another particle afterwards.
-        let id_top: Vec<usize> = top_row.iter().map(|&i| f.ps.id[i] as usize).collect();
+        let id_top: Vec<u32> = top_row.iter().map(|&i| f.ps.id[i]).collect();
         for _ in 0..300 {
             f.shift(1e-3);
             f.rebuild_neighbours();
@@ -235,11 +235,7 @@ mod tests {
             "RMS |∇C| inside {before:.3} → {after:.3} 1/m"
         );
         // The top row: no net rise (its particles sit on the surface; a shift along −∇C would lift them).
-        let now = |id: usize| {
-            (nb..f.ps.len())
-                .find(|&i| f.ps.id[i] as usize == id)
-                .unwrap()
-        };
+        let now = |id: u32| fluid_index_of_id(&f, id);
         let rise =
             id_top.iter().map(|&id| f.ps.y[now(id)] - top).sum::<f64>() / id_top.len() as f64;
         let moved = id_top
