@@ -10,8 +10,8 @@
 //! steps of the fuzz scene; `dx_m` ≥ 0.02 m; `output_interval_s` ≥ 1 ms unless non-finite, zero or negative) so
 //! that one input takes milliseconds.
 
-use crate::fmi2::*;
-use crate::fmi3::*;
+use crate::c_api::fmi2::*;
+use crate::c_api::fmi3::*;
 use crate::model::{Snapshot, RESOURCE_SCENE};
 use crate::vars::*;
 use std::cell::Cell;

@@ -1,7 +1,7 @@
 //! The FMI layer: one instance type for FMI 2.0 and FMI 3.0 Co-Simulation that checks every call against the
 //! standard's state machine before it reaches the [`Model`], and turns every refusal or failure into a status and
-//! a logged message. The C exports in [`crate::fmi2`] and [`crate::fmi3`] only convert arguments and catch
-//! panics; the methods here are what they call (and what the Rust tests call).
+//! a logged message. The C exports in [`crate::c_api::fmi2`] and [`crate::c_api::fmi3`] only convert arguments
+//! and catch panics; the methods here are what they call (and what the Rust tests call).
 //!
 //! Each function has a mask of the phases it may be called in ([`masks`]), after the Reference FMUs. A call in
 //! any other phase is an error: logged, answered with an error status, and the instance keeps its phase (a call
@@ -101,12 +101,12 @@ pub mod masks {
 pub enum Logger {
     /// FMI 2's C-variadic logger: called with `"%s"` and the message.
     Fmi2 {
-        f: crate::fmi2::Fmi2Logger,
+        f: crate::c_api::fmi2::Fmi2Logger,
         env: *mut c_void,
     },
     /// FMI 3's `logMessage`.
     Fmi3 {
-        f: crate::fmi3::Fmi3LogMessage,
+        f: crate::c_api::fmi3::Fmi3LogMessage,
         env: *mut c_void,
     },
     /// Kept in memory (Rust tests).
@@ -191,9 +191,9 @@ impl Instance {
         };
         match &mut self.logger {
             Logger::Fmi2 { f, env } => {
-                crate::fmi2::log(*f, *env, &self.name, status, category, message)
+                crate::c_api::fmi2::log(*f, *env, &self.name, status, category, message)
             }
-            Logger::Fmi3 { f, env } => crate::fmi3::log(*f, *env, status, category, message),
+            Logger::Fmi3 { f, env } => crate::c_api::fmi3::log(*f, *env, status, category, message),
             Logger::Capture(v) => v.push((status, message.to_string())),
             Logger::None => {}
         }

@@ -4,15 +4,14 @@
 //! - [`description`]: both `modelDescription.xml` files, generated from that table;
 //! - [`model`]: parameters, inputs and outputs over one component; how inputs become paddle commands;
 //! - [`layer`]: the FMI layer, one state machine checking the call order of every function;
-//! - [`fmi2`], [`fmi3`]: the C exports (arguments in, statuses out, every panic caught);
+//! - [`c_api`]: the C exports, [`c_api::fmi2`] and [`c_api::fmi3`] (arguments in, statuses out, every panic
+//!   caught);
 //! - [`package`]: zips the FMUs (`cargo run -p sphflume-fmu --bin package-fmu`).
 //!
 //! The crate depends on `sphflume` without default features, so the FMU never links zenoh or tokio.
 
+pub mod c_api;
 pub mod description;
-pub mod ffi;
-pub mod fmi2;
-pub mod fmi3;
 pub mod fuzzing;
 pub mod layer;
 pub mod model;

@@ -3,7 +3,7 @@
 //! and derivatives answer `fmi3Error` (or NULL for the other instantiate functions) with the reason logged.
 #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
 
-use crate::ffi::{slice, slice_mut, string, with};
+use super::{slice, slice_mut, string, with};
 use crate::layer::{masks, Instance, Logger, Status};
 use crate::model::{Model, Snapshot};
 use std::ffi::{c_char, c_int, c_void, CString};

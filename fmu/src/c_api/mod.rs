@@ -1,6 +1,9 @@
 //! What both sets of C exports share: reaching the instance behind a pointer with every panic caught, and
 //! reading C arrays and strings without trusting them.
 
+pub mod fmi2;
+pub mod fmi3;
+
 use crate::layer::{Instance, Phase, Status};
 use std::ffi::{c_char, c_int, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};

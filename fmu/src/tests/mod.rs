@@ -468,7 +468,7 @@ fn a_scene_with_other_probes_is_refused_at_initialisation() {
 /// FMI 3 through the C exports: a null instance, a wrong token, misuse, no panic.
 #[test]
 fn fmi3_c_exports_answer_misuse_with_statuses() {
-    use crate::fmi3::*;
+    use crate::c_api::fmi3::*;
     use std::ffi::{c_char, c_int, c_void, CString};
     unsafe extern "C" fn logger(
         _env: *mut c_void,

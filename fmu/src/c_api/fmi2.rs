@@ -1,9 +1,9 @@
 //! FMI 2.0 C exports: every common and Co-Simulation function, and the Model Exchange ones fmpy resolves on load
 //! (they answer `fmi2Error`: this is a Co-Simulation FMU). Each converts its arguments and calls [`Instance`];
-//! [`crate::ffi::with`] catches every panic.
+//! [`crate::c_api::with`] catches every panic.
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
-use crate::ffi::{self, slice, slice_mut, string, with};
+use super::{resource_dir, slice, slice_mut, string, with};
 use crate::layer::{masks, Instance, Logger, Status};
 use crate::model::{Model, Snapshot};
 use std::ffi::{c_char, c_int, c_uint, c_void, CString};
@@ -127,7 +127,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             f: logger,
             env: f.component_environment,
         };
-        match Instance::new(2, &name, &ffi::resource_dir(&location), &guid, logger) {
+        match Instance::new(2, &name, &resource_dir(&location), &guid, logger) {
             Ok(mut inst) => {
                 inst.logging_on = logging_on != 0;
                 Box::into_raw(Box::new(inst)) as Fmi2Component
