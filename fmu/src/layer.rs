@@ -101,12 +101,12 @@ pub mod masks {
 pub enum Logger {
     /// FMI 2's C-variadic logger: called with `"%s"` and the message.
     Fmi2 {
-        f: crate::c_api::fmi2::Fmi2Logger,
+        f: crate::c_api::callbacks::Fmi2Logger,
         env: *mut c_void,
     },
     /// FMI 3's `logMessage`.
     Fmi3 {
-        f: crate::c_api::fmi3::Fmi3LogMessage,
+        f: crate::c_api::callbacks::Fmi3LogMessage,
         env: *mut c_void,
     },
     /// Kept in memory (Rust tests).
@@ -191,9 +191,9 @@ impl Instance {
         };
         match &mut self.logger {
             Logger::Fmi2 { f, env } => {
-                crate::c_api::fmi2::log(*f, *env, &self.name, status, category, message)
+                crate::c_api::callbacks::fmi2_log(*f, *env, &self.name, status, category, message)
             }
-            Logger::Fmi3 { f, env } => crate::c_api::fmi3::log(*f, *env, status, category, message),
+            Logger::Fmi3 { f, env } => crate::c_api::callbacks::fmi3_log(*f, *env, status, category, message),
             Logger::Capture(v) => v.push((status, message.to_string())),
             Logger::None => {}
         }

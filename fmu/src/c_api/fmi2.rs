@@ -3,6 +3,8 @@
 //! [`crate::c_api::with`] catches every panic.
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
+pub use super::callbacks::{Fmi2CallbackFunctions, Fmi2Logger};
+use super::callbacks::fmi2_log;
 use super::{resource_dir, slice, slice_mut, string, with};
 use crate::layer::{masks, Instance, Logger, Status};
 use crate::model::{Model, Snapshot};
@@ -13,46 +15,9 @@ pub type Fmi2Component = *mut c_void;
 pub type Fmi2Status = c_int;
 pub type Fmi2ValueReference = c_uint;
 
-/// `fmi2CallbackLogger`: C-variadic (printf-like).
-pub type Fmi2Logger =
-    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
-
-#[repr(C)]
-pub struct Fmi2CallbackFunctions {
-    pub logger: Option<Fmi2Logger>,
-    pub allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
-    pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
-    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
-    pub component_environment: *mut c_void,
-}
-
 const FMI2_COSIMULATION: c_int = 1;
 const FMI2_LAST_SUCCESSFUL_TIME: c_int = 2;
 const FMI2_TERMINATED: c_int = 3;
-
-/// Call the FMI 2 logger with `"%s"` and the message (never the message as the format).
-pub(crate) fn log(
-    f: Fmi2Logger,
-    env: *mut c_void,
-    name: &str,
-    status: Status,
-    category: &str,
-    message: &str,
-) {
-    let clean = |s: &str| CString::new(s.replace('\0', " ")).expect("NULs removed");
-    let (name, category, message) = (clean(name), clean(category), clean(message));
-    // SAFETY: the importer's logger, with valid NUL-terminated strings and a format taking one string.
-    unsafe {
-        f(
-            env,
-            name.as_ptr(),
-            status as c_int,
-            category.as_ptr(),
-            c"%s".as_ptr(),
-            message.as_ptr(),
-        )
-    }
-}
 
 #[no_mangle]
 pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
@@ -95,7 +60,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let name = string(instance_name);
         let fail = |why: &str| {
             if let Some(logger) = f.logger {
-                log(
+                fmi2_log(
                     logger,
                     f.component_environment,
                     name.as_deref().unwrap_or(""),

@@ -3,6 +3,8 @@
 //! and derivatives answer `fmi3Error` (or NULL for the other instantiate functions) with the reason logged.
 #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
 
+pub use super::callbacks::Fmi3LogMessage;
+use super::callbacks::fmi3_log_error;
 use super::{slice, slice_mut, string, with};
 use crate::layer::{masks, Instance, Logger, Status};
 use crate::model::{Model, Snapshot};
@@ -15,28 +17,6 @@ pub type Fmi3Status = c_int;
 pub type Fmi3ValueReference = u32;
 /// `fmi3Boolean` is C's `bool`: read as a byte, never trusted to be 0 or 1.
 pub type Fmi3Boolean = u8;
-
-/// `fmi3LogMessageCallback`.
-pub type Fmi3LogMessage = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
-
-pub(crate) fn log(
-    f: Fmi3LogMessage,
-    env: *mut c_void,
-    status: Status,
-    category: &str,
-    message: &str,
-) {
-    let clean = |s: &str| CString::new(s.replace('\0', " ")).expect("NULs removed");
-    let (category, message) = (clean(category), clean(message));
-    // SAFETY: the importer's callback with valid NUL-terminated strings.
-    unsafe { f(env, status as c_int, category.as_ptr(), message.as_ptr()) }
-}
-
-fn log_static(f: Option<Fmi3LogMessage>, env: *mut c_void, message: &str) {
-    if let Some(f) = f {
-        log(f, env, Status::Error, "logStatusError", message);
-    }
-}
 
 #[no_mangle]
 pub extern "C" fn fmi3GetVersion() -> *const c_char {
@@ -72,7 +52,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
 ) -> Fmi3Instance {
     let r = catch_unwind(AssertUnwindSafe(|| {
         let fail = |why: &str| {
-            log_static(
+            fmi3_log_error(
                 log_message,
                 instance_environment,
                 &format!("fmi3InstantiateCoSimulation: {why}"),
@@ -121,7 +101,7 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     log_message: Option<Fmi3LogMessage>,
 ) -> Fmi3Instance {
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        log_static(
+        fmi3_log_error(
             log_message,
             instance_environment,
             "fmi3InstantiateModelExchange: this FMU is Co-Simulation only",
@@ -144,7 +124,7 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     _unlock_preemption: *mut c_void,
 ) -> Fmi3Instance {
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        log_static(
+        fmi3_log_error(
             log_message,
             instance_environment,
             "fmi3InstantiateScheduledExecution: this FMU is Co-Simulation only",

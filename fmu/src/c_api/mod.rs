@@ -1,6 +1,7 @@
 //! What both sets of C exports share: reaching the instance behind a pointer with every panic caught, and
 //! reading C arrays and strings without trusting them.
 
+pub mod callbacks;
 pub mod fmi2;
 pub mod fmi3;
 

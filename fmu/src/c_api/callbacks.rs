@@ -1,0 +1,69 @@
+//! The importer's logging callbacks: FMI 2's C-variadic logger (in [`Fmi2CallbackFunctions`]) and FMI 3's
+//! `logMessage`, always called with clean NUL-terminated strings and never with the message as a format.
+
+use crate::layer::Status;
+use std::ffi::{c_char, c_int, c_void, CString};
+
+/// `fmi2CallbackLogger`: C-variadic (printf-like).
+pub type Fmi2Logger =
+    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
+
+#[repr(C)]
+pub struct Fmi2CallbackFunctions {
+    pub logger: Option<Fmi2Logger>,
+    pub allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
+    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
+    pub component_environment: *mut c_void,
+}
+
+/// `fmi3LogMessageCallback`.
+pub type Fmi3LogMessage = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
+
+/// `s` as a C string, its NULs replaced by spaces.
+fn clean(s: &str) -> CString {
+    CString::new(s.replace('\0', " ")).expect("NULs removed")
+}
+
+/// Call the FMI 2 logger with `"%s"` and the message (never the message as the format).
+pub(crate) fn fmi2_log(
+    f: Fmi2Logger,
+    env: *mut c_void,
+    name: &str,
+    status: Status,
+    category: &str,
+    message: &str,
+) {
+    let (name, category, message) = (clean(name), clean(category), clean(message));
+    // SAFETY: the importer's logger, with valid NUL-terminated strings and a format taking one string.
+    unsafe {
+        f(
+            env,
+            name.as_ptr(),
+            status as c_int,
+            category.as_ptr(),
+            c"%s".as_ptr(),
+            message.as_ptr(),
+        )
+    }
+}
+
+/// Call FMI 3's `logMessage`.
+pub(crate) fn fmi3_log(
+    f: Fmi3LogMessage,
+    env: *mut c_void,
+    status: Status,
+    category: &str,
+    message: &str,
+) {
+    let (category, message) = (clean(category), clean(message));
+    // SAFETY: the importer's callback with valid NUL-terminated strings.
+    unsafe { f(env, status as c_int, category.as_ptr(), message.as_ptr()) }
+}
+
+/// Log an error before there is an instance to log through (a failed instantiate), when there is a callback.
+pub(crate) fn fmi3_log_error(f: Option<Fmi3LogMessage>, env: *mut c_void, message: &str) {
+    if let Some(f) = f {
+        fmi3_log(f, env, Status::Error, "logStatusError", message);
+    }
+}
