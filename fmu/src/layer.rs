@@ -13,7 +13,6 @@
 
 use crate::model::{Fault, Model, Snapshot, R};
 use crate::vars::{Causality, Type};
-use std::ffi::c_void;
 use std::path::Path;
 
 /// Status codes; FMI 2 and FMI 3 number them alike (OK 0, Warning 1, Discard 2, Error 3, Fatal 4).
@@ -97,18 +96,17 @@ pub mod masks {
     pub const RESET: u8 = ANY;
 }
 
+/// An importer's logging callback. The C exports wrap FMI 2's logger and FMI 3's `logMessage` in one
+/// ([`crate::c_api::callbacks`]), so that this layer logs without knowing C.
+pub trait LogCallback {
+    /// Log `message` of instance `name` under `category`.
+    fn log(&self, name: &str, status: Status, category: &str, message: &str);
+}
+
 /// Where log messages go.
 pub enum Logger {
-    /// FMI 2's C-variadic logger: called with `"%s"` and the message.
-    Fmi2 {
-        f: crate::c_api::callbacks::Fmi2Logger,
-        env: *mut c_void,
-    },
-    /// FMI 3's `logMessage`.
-    Fmi3 {
-        f: crate::c_api::callbacks::Fmi3LogMessage,
-        env: *mut c_void,
-    },
+    /// The importer's callback.
+    Callback(Box<dyn LogCallback>),
     /// Kept in memory (Rust tests).
     Capture(Vec<(Status, String)>),
     None,
@@ -190,10 +188,7 @@ impl Instance {
             Status::Fatal => "logStatusFatal",
         };
         match &mut self.logger {
-            Logger::Fmi2 { f, env } => {
-                crate::c_api::callbacks::fmi2_log(*f, *env, &self.name, status, category, message)
-            }
-            Logger::Fmi3 { f, env } => crate::c_api::callbacks::fmi3_log(*f, *env, status, category, message),
+            Logger::Callback(c) => c.log(&self.name, status, category, message),
             Logger::Capture(v) => v.push((status, message.to_string())),
             Logger::None => {}
         }

@@ -1,7 +1,9 @@
 //! The importer's logging callbacks: FMI 2's C-variadic logger (in [`Fmi2CallbackFunctions`]) and FMI 3's
-//! `logMessage`, always called with clean NUL-terminated strings and never with the message as a format.
+//! `logMessage`, always called with clean NUL-terminated strings and never with the message as a format. An
+//! instance logs through them as a [`LogCallback`] ([`Fmi2Callback`], [`Fmi3Callback`]), so that the layer below
+//! needs no C.
 
-use crate::layer::Status;
+use crate::layer::{LogCallback, Status};
 use std::ffi::{c_char, c_int, c_void, CString};
 
 /// `fmi2CallbackLogger`: C-variadic (printf-like).
@@ -59,6 +61,30 @@ pub(crate) fn fmi3_log(
     let (category, message) = (clean(category), clean(message));
     // SAFETY: the importer's callback with valid NUL-terminated strings.
     unsafe { f(env, status as c_int, category.as_ptr(), message.as_ptr()) }
+}
+
+/// FMI 2's logger and its `componentEnvironment`, as an instance logs through it.
+pub struct Fmi2Callback {
+    pub f: Fmi2Logger,
+    pub env: *mut c_void,
+}
+
+impl LogCallback for Fmi2Callback {
+    fn log(&self, name: &str, status: Status, category: &str, message: &str) {
+        fmi2_log(self.f, self.env, name, status, category, message)
+    }
+}
+
+/// FMI 3's `logMessage` and its `instanceEnvironment`, as an instance logs through it (FMI 3 passes no name).
+pub struct Fmi3Callback {
+    pub f: Fmi3LogMessage,
+    pub env: *mut c_void,
+}
+
+impl LogCallback for Fmi3Callback {
+    fn log(&self, _name: &str, status: Status, category: &str, message: &str) {
+        fmi3_log(self.f, self.env, status, category, message)
+    }
 }
 
 /// Log an error before there is an instance to log through (a failed instantiate), when there is a callback.

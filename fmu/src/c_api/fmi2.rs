@@ -4,7 +4,7 @@
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
 pub use super::callbacks::{Fmi2CallbackFunctions, Fmi2Logger};
-use super::callbacks::fmi2_log;
+use super::callbacks::{fmi2_log, Fmi2Callback};
 use super::{resource_dir, slice, slice_mut, string, with};
 use crate::layer::{masks, Instance, Logger, Status};
 use crate::model::{Model, Snapshot};
@@ -88,10 +88,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let Some(location) = string(resource_location) else {
             return fail("fmuResourceLocation is NULL");
         };
-        let logger = Logger::Fmi2 {
+        let logger = Logger::Callback(Box::new(Fmi2Callback {
             f: logger,
             env: f.component_environment,
-        };
+        }));
         match Instance::new(2, &name, &resource_dir(&location), &guid, logger) {
             Ok(mut inst) => {
                 inst.logging_on = logging_on != 0;

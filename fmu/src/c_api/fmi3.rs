@@ -4,7 +4,7 @@
 #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
 
 pub use super::callbacks::Fmi3LogMessage;
-use super::callbacks::fmi3_log_error;
+use super::callbacks::{fmi3_log_error, Fmi3Callback};
 use super::{slice, slice_mut, string, with};
 use crate::layer::{masks, Instance, Logger, Status};
 use crate::model::{Model, Snapshot};
@@ -74,10 +74,10 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         let Some(resources) = string(resource_path) else {
             return fail("resource path is NULL");
         };
-        let logger = Logger::Fmi3 {
+        let logger = Logger::Callback(Box::new(Fmi3Callback {
             f: log_message,
             env: instance_environment,
-        };
+        }));
         match Instance::new(3, &name, &PathBuf::from(resources), &token, logger) {
             Ok(mut inst) => {
                 inst.logging_on = logging_on != 0;
