@@ -5,9 +5,8 @@
 
 pub use super::callbacks::{Fmi2CallbackFunctions, Fmi2Logger};
 use super::callbacks::{fmi2_log, Fmi2Callback};
-use super::{resource_dir, slice, slice_mut, string, with};
+use super::{resource_dir, slice, slice_mut, state, string, with};
 use crate::layer::{masks, Instance, Logger, Status};
-use crate::model::{Model, Snapshot};
 use std::ffi::{c_char, c_int, c_uint, c_void, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -307,49 +306,29 @@ pub unsafe extern "C" fn fmi2SetString(
     })
 }
 
+const STATE: state::Names = state::Names {
+    get: "fmi2GetFMUstate",
+    set: "fmi2SetFMUstate",
+    free: "fmi2FreeFMUstate",
+    size: "fmi2SerializedFMUstateSize",
+    serialize: "fmi2SerializeFMUstate",
+    deserialize: "fmi2DeSerializeFMUstate",
+    state: "FMUstate",
+};
+
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut *mut c_void) -> Fmi2Status {
-    with(c, "fmi2GetFMUstate", |i| {
-        if state.is_null() {
-            return i.refuse("fmi2GetFMUstate", "NULL FMUstate pointer");
-        }
-        match i.get_fmu_state("fmi2GetFMUstate") {
-            Ok(snap) => {
-                if (*state).is_null() {
-                    *state = Box::into_raw(Box::new(snap)) as *mut c_void;
-                } else {
-                    // A state this FMU returned earlier: overwrite it in place.
-                    *(*state as *mut Snapshot) = snap;
-                }
-                Status::Ok
-            }
-            Err(s) => s,
-        }
-    })
+    state::get(&STATE, c, state)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: *mut c_void) -> Fmi2Status {
-    with(c, "fmi2SetFMUstate", |i| {
-        if state.is_null() {
-            return i.refuse("fmi2SetFMUstate", "NULL FMUstate");
-        }
-        i.set_fmu_state("fmi2SetFMUstate", &*(state as *const Snapshot))
-    })
+    state::set(&STATE, c, state)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut *mut c_void) -> Fmi2Status {
-    with(c, "fmi2FreeFMUstate", |i| {
-        if let Err(s) = i.allow("fmi2FreeFMUstate", masks::STATE_OBJECTS) {
-            return s;
-        }
-        if !state.is_null() && !(*state).is_null() {
-            drop(Box::from_raw(*state as *mut Snapshot));
-            *state = std::ptr::null_mut();
-        }
-        Status::Ok
-    })
+    state::free(&STATE, c, state)
 }
 
 #[no_mangle]
@@ -358,16 +337,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     state: *mut c_void,
     size: *mut usize,
 ) -> Fmi2Status {
-    with(c, "fmi2SerializedFMUstateSize", |i| {
-        if let Err(s) = i.allow("fmi2SerializedFMUstateSize", masks::STATE_OBJECTS) {
-            return s;
-        }
-        if state.is_null() || size.is_null() {
-            return i.refuse("fmi2SerializedFMUstateSize", "NULL argument");
-        }
-        *size = Model::serialize(&*(state as *const Snapshot)).len();
-        Status::Ok
-    })
+    state::size(&STATE, c, state, size)
 }
 
 #[no_mangle]
@@ -377,26 +347,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     bytes: *mut u8,
     size: usize,
 ) -> Fmi2Status {
-    with(c, "fmi2SerializeFMUstate", |i| {
-        if let Err(s) = i.allow("fmi2SerializeFMUstate", masks::STATE_OBJECTS) {
-            return s;
-        }
-        if state.is_null() || bytes.is_null() {
-            return i.refuse("fmi2SerializeFMUstate", "NULL argument");
-        }
-        let b = Model::serialize(&*(state as *const Snapshot));
-        if b.len() != size {
-            return i.refuse(
-                "fmi2SerializeFMUstate",
-                &format!(
-                    "buffer of {size} bytes, the state needs {} (fmi2SerializedFMUstateSize)",
-                    b.len()
-                ),
-            );
-        }
-        std::ptr::copy_nonoverlapping(b.as_ptr(), bytes, size);
-        Status::Ok
-    })
+    state::serialize(&STATE, c, state, bytes, size)
 }
 
 #[no_mangle]
@@ -406,18 +357,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut *mut c_void,
 ) -> Fmi2Status {
-    with(c, "fmi2DeSerializeFMUstate", |i| {
-        let (Some(b), false) = (slice(bytes, size), state.is_null()) else {
-            return i.refuse("fmi2DeSerializeFMUstate", "NULL argument");
-        };
-        match i.deserialize_fmu_state("fmi2DeSerializeFMUstate", b) {
-            Ok(snap) => {
-                *state = Box::into_raw(Box::new(snap)) as *mut c_void;
-                Status::Ok
-            }
-            Err(s) => s,
-        }
-    })
+    state::deserialize(&STATE, c, bytes, size, state)
 }
 
 #[no_mangle]

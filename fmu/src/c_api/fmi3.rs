@@ -5,9 +5,8 @@
 
 pub use super::callbacks::Fmi3LogMessage;
 use super::callbacks::{fmi3_log_error, Fmi3Callback};
-use super::{slice, slice_mut, string, with};
+use super::{slice, slice_mut, state, string, with};
 use crate::layer::{masks, Instance, Logger, Status};
-use crate::model::{Model, Snapshot};
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
@@ -424,48 +423,29 @@ pub unsafe extern "C" fn fmi3SetBinary(
     })
 }
 
+const STATE: state::Names = state::Names {
+    get: "fmi3GetFMUState",
+    set: "fmi3SetFMUState",
+    free: "fmi3FreeFMUState",
+    size: "fmi3SerializedFMUStateSize",
+    serialize: "fmi3SerializeFMUState",
+    deserialize: "fmi3DeserializeFMUState",
+    state: "FMUState",
+};
+
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetFMUState(c: Fmi3Instance, state: *mut *mut c_void) -> Fmi3Status {
-    with(c, "fmi3GetFMUState", |i| {
-        if state.is_null() {
-            return i.refuse("fmi3GetFMUState", "NULL FMUState pointer");
-        }
-        match i.get_fmu_state("fmi3GetFMUState") {
-            Ok(snap) => {
-                if (*state).is_null() {
-                    *state = Box::into_raw(Box::new(snap)) as *mut c_void;
-                } else {
-                    *(*state as *mut Snapshot) = snap;
-                }
-                Status::Ok
-            }
-            Err(s) => s,
-        }
-    })
+    state::get(&STATE, c, state)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetFMUState(c: Fmi3Instance, state: *mut c_void) -> Fmi3Status {
-    with(c, "fmi3SetFMUState", |i| {
-        if state.is_null() {
-            return i.refuse("fmi3SetFMUState", "NULL FMUState");
-        }
-        i.set_fmu_state("fmi3SetFMUState", &*(state as *const Snapshot))
-    })
+    state::set(&STATE, c, state)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3FreeFMUState(c: Fmi3Instance, state: *mut *mut c_void) -> Fmi3Status {
-    with(c, "fmi3FreeFMUState", |i| {
-        if let Err(s) = i.allow("fmi3FreeFMUState", masks::STATE_OBJECTS) {
-            return s;
-        }
-        if !state.is_null() && !(*state).is_null() {
-            drop(Box::from_raw(*state as *mut Snapshot));
-            *state = std::ptr::null_mut();
-        }
-        Status::Ok
-    })
+    state::free(&STATE, c, state)
 }
 
 #[no_mangle]
@@ -474,16 +454,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     state: *mut c_void,
     size: *mut usize,
 ) -> Fmi3Status {
-    with(c, "fmi3SerializedFMUStateSize", |i| {
-        if let Err(s) = i.allow("fmi3SerializedFMUStateSize", masks::STATE_OBJECTS) {
-            return s;
-        }
-        if state.is_null() || size.is_null() {
-            return i.refuse("fmi3SerializedFMUStateSize", "NULL argument");
-        }
-        *size = Model::serialize(&*(state as *const Snapshot)).len();
-        Status::Ok
-    })
+    state::size(&STATE, c, state, size)
 }
 
 #[no_mangle]
@@ -493,26 +464,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     bytes: *mut u8,
     size: usize,
 ) -> Fmi3Status {
-    with(c, "fmi3SerializeFMUState", |i| {
-        if let Err(s) = i.allow("fmi3SerializeFMUState", masks::STATE_OBJECTS) {
-            return s;
-        }
-        if state.is_null() || bytes.is_null() {
-            return i.refuse("fmi3SerializeFMUState", "NULL argument");
-        }
-        let b = Model::serialize(&*(state as *const Snapshot));
-        if b.len() != size {
-            return i.refuse(
-                "fmi3SerializeFMUState",
-                &format!(
-                    "buffer of {size} bytes, the state needs {} (fmi3SerializedFMUStateSize)",
-                    b.len()
-                ),
-            );
-        }
-        std::ptr::copy_nonoverlapping(b.as_ptr(), bytes, size);
-        Status::Ok
-    })
+    state::serialize(&STATE, c, state, bytes, size)
 }
 
 #[no_mangle]
@@ -522,18 +474,7 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     size: usize,
     state: *mut *mut c_void,
 ) -> Fmi3Status {
-    with(c, "fmi3DeserializeFMUState", |i| {
-        let (Some(b), false) = (slice(bytes, size), state.is_null()) else {
-            return i.refuse("fmi3DeserializeFMUState", "NULL argument");
-        };
-        match i.deserialize_fmu_state("fmi3DeserializeFMUState", b) {
-            Ok(snap) => {
-                *state = Box::into_raw(Box::new(snap)) as *mut c_void;
-                Status::Ok
-            }
-            Err(s) => s,
-        }
-    })
+    state::deserialize(&STATE, c, bytes, size, state)
 }
 
 /// One communication step. On a blow-up: `fmi3Discard`, `terminateSimulation` true, `earlyReturn` true when

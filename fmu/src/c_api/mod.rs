@@ -4,6 +4,7 @@
 pub mod callbacks;
 pub mod fmi2;
 pub mod fmi3;
+mod state;
 
 use crate::layer::{Instance, Phase, Status};
 use std::ffi::{c_char, c_int, CStr};
