@@ -3,8 +3,9 @@
 //! instance logs through them as a [`LogCallback`] ([`Fmi2Callback`], [`Fmi3Callback`]), so that the layer below
 //! needs no C.
 
+use super::c_string;
 use crate::layer::{LogCallback, Status};
-use std::ffi::{c_char, c_int, c_void, CString};
+use std::ffi::{c_char, c_int, c_void};
 
 /// `fmi2CallbackLogger`: C-variadic (printf-like).
 pub type Fmi2Logger =
@@ -22,11 +23,6 @@ pub struct Fmi2CallbackFunctions {
 /// `fmi3LogMessageCallback`.
 pub type Fmi3LogMessage = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
 
-/// `s` as a C string, its NULs replaced by spaces.
-fn clean(s: &str) -> CString {
-    CString::new(s.replace('\0', " ")).expect("NULs removed")
-}
-
 /// Call the FMI 2 logger with `"%s"` and the message (never the message as the format).
 pub(crate) fn fmi2_log(
     f: Fmi2Logger,
@@ -36,7 +32,7 @@ pub(crate) fn fmi2_log(
     category: &str,
     message: &str,
 ) {
-    let (name, category, message) = (clean(name), clean(category), clean(message));
+    let (name, category, message) = (c_string(name), c_string(category), c_string(message));
     // SAFETY: the importer's logger, with valid NUL-terminated strings and a format taking one string.
     unsafe {
         f(
@@ -58,7 +54,7 @@ pub(crate) fn fmi3_log(
     category: &str,
     message: &str,
 ) {
-    let (category, message) = (clean(category), clean(message));
+    let (category, message) = (c_string(category), c_string(message));
     // SAFETY: the importer's callback with valid NUL-terminated strings.
     unsafe { f(env, status as c_int, category.as_ptr(), message.as_ptr()) }
 }

@@ -5,9 +5,9 @@
 
 pub use super::callbacks::{Fmi2CallbackFunctions, Fmi2Logger};
 use super::callbacks::{fmi2_log, Fmi2Callback};
-use super::{resource_dir, slice, slice_mut, state, string, with};
+use super::{free_instance, hand_out_strings, resource_dir, slice, slice_mut, state, string, with};
 use crate::layer::{masks, Instance, Logger, Status};
-use std::ffi::{c_char, c_int, c_uint, c_void, CString};
+use std::ffi::{c_char, c_int, c_uint, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 pub type Fmi2Component = *mut c_void;
@@ -104,9 +104,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
-    if !c.is_null() {
-        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(c as *mut Instance))));
-    }
+    free_instance(c)
 }
 
 #[no_mangle]
@@ -220,13 +218,7 @@ pub unsafe extern "C" fn fmi2GetString(
         };
         let (s, v) = i.get_strings("fmi2GetString", vrs);
         if s <= Status::Warning {
-            i.strings = v
-                .iter()
-                .map(|x| CString::new(x.replace('\0', " ")).expect("NULs removed"))
-                .collect();
-            for (o, cs) in out.iter_mut().zip(&i.strings) {
-                *o = cs.as_ptr();
-            }
+            hand_out_strings(i, &v, out);
         }
         s
     })

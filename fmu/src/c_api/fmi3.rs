@@ -5,9 +5,9 @@
 
 pub use super::callbacks::Fmi3LogMessage;
 use super::callbacks::{fmi3_log_error, Fmi3Callback};
-use super::{slice, slice_mut, state, string, with};
+use super::{free_instance, hand_out_strings, slice, slice_mut, state, string, with};
 use crate::layer::{masks, Instance, Logger, Status};
-use std::ffi::{c_char, c_int, c_void, CString};
+use std::ffi::{c_char, c_int, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
@@ -134,9 +134,7 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3FreeInstance(c: Fmi3Instance) {
-    if !c.is_null() {
-        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(c as *mut Instance))));
-    }
+    free_instance(c)
 }
 
 #[no_mangle]
@@ -249,13 +247,7 @@ pub unsafe extern "C" fn fmi3GetString(
                 &format!("nValues = {n_values}, expected {}", v.len()),
             );
         }
-        i.strings = v
-            .iter()
-            .map(|x| CString::new(x.replace('\0', " ")).expect("NULs removed"))
-            .collect();
-        for (o, cs) in out.iter_mut().zip(&i.strings) {
-            *o = cs.as_ptr();
-        }
+        hand_out_strings(i, &v, out);
         s
     })
 }

@@ -1,5 +1,8 @@
-//! What both sets of C exports share: reaching the instance behind a pointer with every panic caught, and
-//! reading C arrays and strings without trusting them.
+//! The C exports of both versions, [`fmi2`] and [`fmi3`], over one [`Instance`] of [`crate::layer`], and what they
+//! share: the FMU-state functions written once (`state`), the importer's loggers ([`callbacks`]), reaching the
+//! instance behind a pointer with every panic caught, and reading C arrays and strings without trusting them.
+//!
+//! Nothing below calls C: the imports go one way, c_api → layer → model → vars.
 
 pub mod callbacks;
 pub mod fmi2;
@@ -7,7 +10,7 @@ pub mod fmi3;
 mod state;
 
 use crate::layer::{Instance, Phase, Status};
-use std::ffi::{c_char, c_int, CStr};
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// Run `f` on the instance behind `c`. A null instance is an error status; a panic inside is caught, logged,
@@ -35,6 +38,16 @@ pub unsafe fn with(
             }));
             Status::Error as c_int
         }
+    }
+}
+
+/// `FreeInstance` of either version: frees an instance this library returned (nothing to do for null).
+///
+/// # Safety
+/// `c` is null or a pointer this library returned from an instantiate function and has not freed.
+pub(crate) unsafe fn free_instance(c: *mut c_void) {
+    if !c.is_null() {
+        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(c as *mut Instance))));
     }
 }
 
@@ -79,6 +92,20 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
 /// A non-null `s` is NUL-terminated.
 pub unsafe fn string(s: *const c_char) -> Option<String> {
     (!s.is_null()).then(|| CStr::from_ptr(s).to_string_lossy().into_owned())
+}
+
+/// `s` as a C string, its NULs replaced by spaces (a C string ends at its first NUL).
+pub(crate) fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', " ")).expect("NULs removed")
+}
+
+/// `GetString` of either version: hands out `values` through `out` as C strings that the instance keeps alive
+/// until its next `GetString`.
+pub(crate) fn hand_out_strings(i: &mut Instance, values: &[String], out: &mut [*const c_char]) {
+    i.strings = values.iter().map(|x| c_string(x)).collect();
+    for (o, cs) in out.iter_mut().zip(&i.strings) {
+        *o = cs.as_ptr();
+    }
 }
 
 /// The directory of a resource location: FMI 2 passes a URI (`file:///dir/resources`, `file:/dir/...`,
