@@ -1,0 +1,80 @@
+//! The variable table and the token: unique value references, units, the outputs in order, a token that follows
+//! the probes, and an instantiation that checks the token and the resources.
+
+use super::{resources, token_of};
+use crate::layer::{Instance, Logger};
+use crate::model::RESOURCE_SCENE;
+use crate::vars::{Causality, Type, UNITS};
+use std::path::Path;
+
+#[test]
+fn the_table_has_unique_value_references_and_units_and_the_token_follows_it() {
+    let dir = resources("table", "");
+    let m = crate::model::Model::new(&dir).unwrap();
+    let mut vrs: Vec<u32> = m.vars.iter().map(|v| v.vr).collect();
+    vrs.sort();
+    vrs.dedup();
+    assert_eq!(vrs.len(), m.vars.len());
+    for v in &m.vars {
+        if v.ty == Type::Real && v.causality != Causality::Parameter {
+            assert!(v.unit.is_some(), "{} has no unit", v.name);
+        }
+        if let Some(u) = v.unit {
+            assert!(UNITS.iter().any(|(n, _)| *n == u), "unit {u} undefined");
+        }
+    }
+    let outputs: Vec<&str> = m
+        .vars
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .map(|v| v.name.as_str())
+        .collect();
+    assert_eq!(
+        outputs,
+        [
+            "eta_1m",
+            "eta_1_5m",
+            "p_bed_1m",
+            "force_right_wall",
+            "runup_right_wall",
+            "force_paddle",
+            "paddle_position_actual",
+            "paddle_velocity_actual",
+            "status",
+            "rejected_commands",
+            "gauges"
+        ]
+    );
+    // Another probe list is another FMU.
+    let other = resources(
+        "table2",
+        "[[probes]]\nname = \"eta_x\"\nkind = \"surface_elevation\"\nx_m = 1.3\n",
+    );
+    assert_ne!(token_of(&other), m.token);
+    // Both descriptions carry the token; FMI 2 leaves out FMI 3's time and gauges array.
+    let scene = sphflume::scene::Scene::load(&dir.join(RESOURCE_SCENE), &[]).unwrap();
+    let d2 = crate::description::fmi2(&scene, &m.vars, &m.token);
+    let d3 = crate::description::fmi3(&scene, &m.vars, &m.token);
+    assert!(d2.contains(&format!("guid=\"{}\"", m.token)) && !d2.contains("\"gauges\""));
+    assert!(d3.contains(&format!("instantiationToken=\"{}\"", m.token)));
+    assert!(d3.contains("<Dimension start=\"2\"/>"));
+}
+
+#[test]
+fn instantiation_checks_the_token_and_the_resources() {
+    let dir = resources("token", "");
+    let e = Instance::new(2, "x", &dir, "{wrong}", Logger::None)
+        .err()
+        .unwrap();
+    assert!(e.contains("does not match"), "{e}");
+    let e = Instance::new(
+        3,
+        "x",
+        Path::new("/nonexistent/resources"),
+        "t",
+        Logger::None,
+    )
+    .err()
+    .unwrap();
+    assert!(e.contains("cannot read"), "{e}");
+}
