@@ -8,10 +8,16 @@
 //!   caught);
 //! - [`package`]: zips the FMUs (`cargo run -p sphflume-fmu --bin package-fmu`).
 //!
+//! `unsafe` is denied but in [`c_api`] and [`fuzzing`] (and the tests of the C exports).
+//!
 //! The crate depends on `sphflume` without default features, so the FMU never links zenoh or tokio.
 
+#![deny(unsafe_code)]
+
+#[allow(unsafe_code)]
 pub mod c_api;
 pub mod description;
+#[allow(unsafe_code)]
 pub mod fuzzing;
 pub mod layer;
 pub mod model;

@@ -55,6 +55,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         if functions.is_null() {
             return std::ptr::null_mut();
         }
+        // SAFETY: non-null, and a valid `fmi2CallbackFunctions` (the importer's contract).
         let f = &*functions;
         let name = string(instance_name);
         let fail = |why: &str| {
@@ -448,6 +449,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
             );
             return Status::Discard;
         }
+        // SAFETY: non-null (checked above) and writable (the importer's contract).
         *value = i.model.last_successful_time();
         Status::Ok
     })
@@ -488,6 +490,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
             );
             return Status::Discard;
         }
+        // SAFETY: non-null (checked above) and writable (the importer's contract).
         *value = c_int::from(i.model.failed());
         Status::Ok
     })

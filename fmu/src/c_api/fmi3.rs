@@ -496,6 +496,7 @@ pub unsafe extern "C" fn fmi3DoStep(
             current_communication_point,
             communication_step_size,
         );
+        // SAFETY: all four non-null (checked above) and writable (the importer's contract).
         *event_handling_needed = 0;
         *terminate_simulation = u8::from(info.terminate);
         *early_return = u8::from(info.early_return);

@@ -27,11 +27,13 @@ pub unsafe fn with(
         return Status::Error as c_int;
     }
     let inst = c as *mut Instance;
+    // SAFETY: a non-null `c` is a live instance of ours (the caller's contract), borrowed for this call only.
     match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
         Ok(s) => s as c_int,
         Err(panic) => {
             let why = panic_message(&panic);
             let _ = catch_unwind(AssertUnwindSafe(|| {
+                // SAFETY: as above; the panicked borrow has ended.
                 let i = &mut *inst;
                 i.phase = Phase::Error;
                 i.log(Status::Error, &format!("{function}: internal error: {why}"));
@@ -47,6 +49,7 @@ pub unsafe fn with(
 /// `c` is null or a pointer this library returned from an instantiate function and has not freed.
 pub(crate) unsafe fn free_instance(c: *mut c_void) {
     if !c.is_null() {
+        // SAFETY: a non-null `c` is a boxed instance of ours, not yet freed (the caller's contract).
         let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(c as *mut Instance))));
     }
 }
@@ -68,6 +71,7 @@ pub unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     } else if p.is_null() {
         None
     } else {
+        // SAFETY: non-null, and `n` valid elements (the caller's contract).
         Some(std::slice::from_raw_parts(p, n))
     }
 }
@@ -82,6 +86,7 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     } else if p.is_null() {
         None
     } else {
+        // SAFETY: non-null, and `n` writable elements (the caller's contract).
         Some(std::slice::from_raw_parts_mut(p, n))
     }
 }
@@ -91,6 +96,7 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
 /// # Safety
 /// A non-null `s` is NUL-terminated.
 pub unsafe fn string(s: *const c_char) -> Option<String> {
+    // SAFETY: read only when non-null, and then NUL-terminated (the caller's contract).
     (!s.is_null()).then(|| CStr::from_ptr(s).to_string_lossy().into_owned())
 }
 

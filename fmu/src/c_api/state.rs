@@ -29,6 +29,8 @@ pub(super) unsafe fn get(n: &Names, c: *mut c_void, state: *mut *mut c_void) -> 
         }
         match i.get_fmu_state(n.get) {
             Ok(snap) => {
+                // SAFETY: `state` is non-null and writable, and `*state` null or a boxed `Snapshot` of ours (the
+                // caller's contract).
                 if (*state).is_null() {
                     *state = Box::into_raw(Box::new(snap)) as *mut c_void;
                 } else {
@@ -51,6 +53,7 @@ pub(super) unsafe fn set(n: &Names, c: *mut c_void, state: *mut c_void) -> c_int
         if state.is_null() {
             return i.refuse(n.set, &format!("NULL {}", n.state));
         }
+        // SAFETY: a non-null `state` is a live boxed `Snapshot` of ours (the caller's contract).
         i.set_fmu_state(n.set, &*(state as *const Snapshot))
     })
 }
@@ -64,6 +67,8 @@ pub(super) unsafe fn free(n: &Names, c: *mut c_void, state: *mut *mut c_void) ->
         if let Err(s) = i.allow(n.free, masks::STATE_OBJECTS) {
             return s;
         }
+        // SAFETY: a non-null `state` is writable and a non-null `*state` a boxed `Snapshot` of ours, freed once:
+        // the handle is nulled.
         if !state.is_null() && !(*state).is_null() {
             drop(Box::from_raw(*state as *mut Snapshot));
             *state = std::ptr::null_mut();
@@ -84,6 +89,7 @@ pub(super) unsafe fn size(n: &Names, c: *mut c_void, state: *mut c_void, size: *
         if state.is_null() || size.is_null() {
             return i.refuse(n.size, "NULL argument");
         }
+        // SAFETY: both non-null; `size` writable, `state` a live boxed `Snapshot` of ours (the caller's contract).
         *size = Model::serialize(&*(state as *const Snapshot)).len();
         Status::Ok
     })
@@ -108,6 +114,7 @@ pub(super) unsafe fn serialize(
         if state.is_null() || bytes.is_null() {
             return i.refuse(n.serialize, "NULL argument");
         }
+        // SAFETY: a non-null `state` is a live boxed `Snapshot` of ours (the caller's contract).
         let b = Model::serialize(&*(state as *const Snapshot));
         if b.len() != size {
             return i.refuse(
@@ -119,6 +126,7 @@ pub(super) unsafe fn serialize(
                 ),
             );
         }
+        // SAFETY: `bytes` is non-null with `size` writable bytes, and `b` is exactly `size` bytes of our own.
         std::ptr::copy_nonoverlapping(b.as_ptr(), bytes, size);
         Status::Ok
     })
@@ -141,6 +149,7 @@ pub(super) unsafe fn deserialize(
         };
         match i.deserialize_fmu_state(n.deserialize, b) {
             Ok(snap) => {
+                // SAFETY: `state` is non-null (checked above) and writable (the caller's contract).
                 *state = Box::into_raw(Box::new(snap)) as *mut c_void;
                 Status::Ok
             }

@@ -19,6 +19,8 @@ fn fmi3_c_exports_answer_misuse_with_statuses() {
     let token = CString::new(token_of(&dir)).unwrap();
     let path = CString::new(format!("{}/", dir.display())).unwrap();
     let name = CString::new("c").unwrap();
+    // SAFETY: every pointer passed is null where the export must refuse it, or points to a live local or C
+    // string of the length passed; the instance and state handles are ones these exports returned.
     unsafe {
         assert_eq!(
             fmi3DoStep(

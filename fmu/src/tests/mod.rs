@@ -1,6 +1,7 @@
 //! Tests of the FMI layer through the instance methods and, for FMI 3, through the C exports themselves; the
 //! helpers here give each test a resources directory and an instance.
 
+#[allow(unsafe_code)]
 mod c_exports;
 mod call_order;
 mod failures;
