@@ -3,8 +3,8 @@
 //! [`crate::c_api::with`] catches every panic.
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
-pub use super::callbacks::{Fmi2CallbackFunctions, Fmi2Logger};
 use super::callbacks::{fmi2_log, Fmi2Callback};
+pub use super::callbacks::{Fmi2CallbackFunctions, Fmi2Logger};
 use super::{free_instance, hand_out_strings, resource_dir, slice, slice_mut, state, string, with};
 use crate::layer::{masks, Instance, Logger, Status};
 use std::ffi::{c_char, c_int, c_uint, c_void};

@@ -81,7 +81,12 @@ pub(super) unsafe fn free(n: &Names, c: *mut c_void, state: *mut *mut c_void) ->
 ///
 /// # Safety
 /// `c` as for [`with`]; `state` is null or a state this library returned; a non-null `size` is writable.
-pub(super) unsafe fn size(n: &Names, c: *mut c_void, state: *mut c_void, size: *mut usize) -> c_int {
+pub(super) unsafe fn size(
+    n: &Names,
+    c: *mut c_void,
+    state: *mut c_void,
+    size: *mut usize,
+) -> c_int {
     with(c, n.size, |i| {
         if let Err(s) = i.allow(n.size, masks::STATE_OBJECTS) {
             return s;
