@@ -1,7 +1,7 @@
 //! The FMI layer: one instance type for FMI 2.0 and FMI 3.0 Co-Simulation that checks every call against the
 //! standard's state machine before it reaches the [`Model`], and turns every refusal or failure into a status and
-//! a logged message. The C exports in [`crate::fmi2`] and [`crate::fmi3`] only convert arguments and catch
-//! panics; the methods here are what they call (and what the Rust tests call).
+//! a logged message. The C exports in [`crate::c_api::fmi2`] and [`crate::c_api::fmi3`] only convert arguments
+//! and catch panics; the methods here are what they call (and what the Rust tests call).
 //!
 //! Each function has a mask of the phases it may be called in ([`masks`]), after the Reference FMUs. A call in
 //! any other phase is an error: logged, answered with an error status, and the instance keeps its phase (a call
@@ -13,7 +13,6 @@
 
 use crate::model::{Fault, Model, Snapshot, R};
 use crate::vars::{Causality, Type};
-use std::ffi::c_void;
 use std::path::Path;
 
 /// Status codes; FMI 2 and FMI 3 number them alike (OK 0, Warning 1, Discard 2, Error 3, Fatal 4).
@@ -97,18 +96,17 @@ pub mod masks {
     pub const RESET: u8 = ANY;
 }
 
+/// An importer's logging callback. The C exports wrap FMI 2's logger and FMI 3's `logMessage` in one
+/// ([`crate::c_api::callbacks`]), so that this layer logs without knowing C.
+pub trait LogCallback {
+    /// Log `message` of instance `name` under `category`.
+    fn log(&self, name: &str, status: Status, category: &str, message: &str);
+}
+
 /// Where log messages go.
 pub enum Logger {
-    /// FMI 2's C-variadic logger: called with `"%s"` and the message.
-    Fmi2 {
-        f: crate::fmi2::Fmi2Logger,
-        env: *mut c_void,
-    },
-    /// FMI 3's `logMessage`.
-    Fmi3 {
-        f: crate::fmi3::Fmi3LogMessage,
-        env: *mut c_void,
-    },
+    /// The importer's callback.
+    Callback(Box<dyn LogCallback>),
     /// Kept in memory (Rust tests).
     Capture(Vec<(Status, String)>),
     None,
@@ -190,10 +188,7 @@ impl Instance {
             Status::Fatal => "logStatusFatal",
         };
         match &mut self.logger {
-            Logger::Fmi2 { f, env } => {
-                crate::fmi2::log(*f, *env, &self.name, status, category, message)
-            }
-            Logger::Fmi3 { f, env } => crate::fmi3::log(*f, *env, status, category, message),
+            Logger::Callback(c) => c.log(&self.name, status, category, message),
             Logger::Capture(v) => v.push((status, message.to_string())),
             Logger::None => {}
         }

@@ -1,58 +1,22 @@
 //! FMI 2.0 C exports: every common and Co-Simulation function, and the Model Exchange ones fmpy resolves on load
 //! (they answer `fmi2Error`: this is a Co-Simulation FMU). Each converts its arguments and calls [`Instance`];
-//! [`crate::ffi::with`] catches every panic.
+//! [`crate::c_api::with`] catches every panic.
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
-use crate::ffi::{self, slice, slice_mut, string, with};
+use super::callbacks::{fmi2_log, Fmi2Callback};
+pub use super::callbacks::{Fmi2CallbackFunctions, Fmi2Logger};
+use super::{free_instance, hand_out_strings, resource_dir, slice, slice_mut, state, string, with};
 use crate::layer::{masks, Instance, Logger, Status};
-use crate::model::{Model, Snapshot};
-use std::ffi::{c_char, c_int, c_uint, c_void, CString};
+use std::ffi::{c_char, c_int, c_uint, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 pub type Fmi2Component = *mut c_void;
 pub type Fmi2Status = c_int;
 pub type Fmi2ValueReference = c_uint;
 
-/// `fmi2CallbackLogger`: C-variadic (printf-like).
-pub type Fmi2Logger =
-    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
-
-#[repr(C)]
-pub struct Fmi2CallbackFunctions {
-    pub logger: Option<Fmi2Logger>,
-    pub allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
-    pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
-    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
-    pub component_environment: *mut c_void,
-}
-
 const FMI2_COSIMULATION: c_int = 1;
 const FMI2_LAST_SUCCESSFUL_TIME: c_int = 2;
 const FMI2_TERMINATED: c_int = 3;
-
-/// Call the FMI 2 logger with `"%s"` and the message (never the message as the format).
-pub(crate) fn log(
-    f: Fmi2Logger,
-    env: *mut c_void,
-    name: &str,
-    status: Status,
-    category: &str,
-    message: &str,
-) {
-    let clean = |s: &str| CString::new(s.replace('\0', " ")).expect("NULs removed");
-    let (name, category, message) = (clean(name), clean(category), clean(message));
-    // SAFETY: the importer's logger, with valid NUL-terminated strings and a format taking one string.
-    unsafe {
-        f(
-            env,
-            name.as_ptr(),
-            status as c_int,
-            category.as_ptr(),
-            c"%s".as_ptr(),
-            message.as_ptr(),
-        )
-    }
-}
 
 #[no_mangle]
 pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
@@ -91,11 +55,12 @@ pub unsafe extern "C" fn fmi2Instantiate(
         if functions.is_null() {
             return std::ptr::null_mut();
         }
+        // SAFETY: non-null, and a valid `fmi2CallbackFunctions` (the importer's contract).
         let f = &*functions;
         let name = string(instance_name);
         let fail = |why: &str| {
             if let Some(logger) = f.logger {
-                log(
+                fmi2_log(
                     logger,
                     f.component_environment,
                     name.as_deref().unwrap_or(""),
@@ -123,11 +88,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let Some(location) = string(resource_location) else {
             return fail("fmuResourceLocation is NULL");
         };
-        let logger = Logger::Fmi2 {
+        let logger = Logger::Callback(Box::new(Fmi2Callback {
             f: logger,
             env: f.component_environment,
-        };
-        match Instance::new(2, &name, &ffi::resource_dir(&location), &guid, logger) {
+        }));
+        match Instance::new(2, &name, &resource_dir(&location), &guid, logger) {
             Ok(mut inst) => {
                 inst.logging_on = logging_on != 0;
                 Box::into_raw(Box::new(inst)) as Fmi2Component
@@ -140,9 +105,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
-    if !c.is_null() {
-        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(c as *mut Instance))));
-    }
+    free_instance(c)
 }
 
 #[no_mangle]
@@ -256,13 +219,7 @@ pub unsafe extern "C" fn fmi2GetString(
         };
         let (s, v) = i.get_strings("fmi2GetString", vrs);
         if s <= Status::Warning {
-            i.strings = v
-                .iter()
-                .map(|x| CString::new(x.replace('\0', " ")).expect("NULs removed"))
-                .collect();
-            for (o, cs) in out.iter_mut().zip(&i.strings) {
-                *o = cs.as_ptr();
-            }
+            hand_out_strings(i, &v, out);
         }
         s
     })
@@ -342,49 +299,29 @@ pub unsafe extern "C" fn fmi2SetString(
     })
 }
 
+const STATE: state::Names = state::Names {
+    get: "fmi2GetFMUstate",
+    set: "fmi2SetFMUstate",
+    free: "fmi2FreeFMUstate",
+    size: "fmi2SerializedFMUstateSize",
+    serialize: "fmi2SerializeFMUstate",
+    deserialize: "fmi2DeSerializeFMUstate",
+    state: "FMUstate",
+};
+
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut *mut c_void) -> Fmi2Status {
-    with(c, "fmi2GetFMUstate", |i| {
-        if state.is_null() {
-            return i.refuse("fmi2GetFMUstate", "NULL FMUstate pointer");
-        }
-        match i.get_fmu_state("fmi2GetFMUstate") {
-            Ok(snap) => {
-                if (*state).is_null() {
-                    *state = Box::into_raw(Box::new(snap)) as *mut c_void;
-                } else {
-                    // A state this FMU returned earlier: overwrite it in place.
-                    *(*state as *mut Snapshot) = snap;
-                }
-                Status::Ok
-            }
-            Err(s) => s,
-        }
-    })
+    state::get(&STATE, c, state)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: *mut c_void) -> Fmi2Status {
-    with(c, "fmi2SetFMUstate", |i| {
-        if state.is_null() {
-            return i.refuse("fmi2SetFMUstate", "NULL FMUstate");
-        }
-        i.set_fmu_state("fmi2SetFMUstate", &*(state as *const Snapshot))
-    })
+    state::set(&STATE, c, state)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut *mut c_void) -> Fmi2Status {
-    with(c, "fmi2FreeFMUstate", |i| {
-        if let Err(s) = i.allow("fmi2FreeFMUstate", masks::STATE_OBJECTS) {
-            return s;
-        }
-        if !state.is_null() && !(*state).is_null() {
-            drop(Box::from_raw(*state as *mut Snapshot));
-            *state = std::ptr::null_mut();
-        }
-        Status::Ok
-    })
+    state::free(&STATE, c, state)
 }
 
 #[no_mangle]
@@ -393,16 +330,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     state: *mut c_void,
     size: *mut usize,
 ) -> Fmi2Status {
-    with(c, "fmi2SerializedFMUstateSize", |i| {
-        if let Err(s) = i.allow("fmi2SerializedFMUstateSize", masks::STATE_OBJECTS) {
-            return s;
-        }
-        if state.is_null() || size.is_null() {
-            return i.refuse("fmi2SerializedFMUstateSize", "NULL argument");
-        }
-        *size = Model::serialize(&*(state as *const Snapshot)).len();
-        Status::Ok
-    })
+    state::size(&STATE, c, state, size)
 }
 
 #[no_mangle]
@@ -412,26 +340,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     bytes: *mut u8,
     size: usize,
 ) -> Fmi2Status {
-    with(c, "fmi2SerializeFMUstate", |i| {
-        if let Err(s) = i.allow("fmi2SerializeFMUstate", masks::STATE_OBJECTS) {
-            return s;
-        }
-        if state.is_null() || bytes.is_null() {
-            return i.refuse("fmi2SerializeFMUstate", "NULL argument");
-        }
-        let b = Model::serialize(&*(state as *const Snapshot));
-        if b.len() != size {
-            return i.refuse(
-                "fmi2SerializeFMUstate",
-                &format!(
-                    "buffer of {size} bytes, the state needs {} (fmi2SerializedFMUstateSize)",
-                    b.len()
-                ),
-            );
-        }
-        std::ptr::copy_nonoverlapping(b.as_ptr(), bytes, size);
-        Status::Ok
-    })
+    state::serialize(&STATE, c, state, bytes, size)
 }
 
 #[no_mangle]
@@ -441,18 +350,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut *mut c_void,
 ) -> Fmi2Status {
-    with(c, "fmi2DeSerializeFMUstate", |i| {
-        let (Some(b), false) = (slice(bytes, size), state.is_null()) else {
-            return i.refuse("fmi2DeSerializeFMUstate", "NULL argument");
-        };
-        match i.deserialize_fmu_state("fmi2DeSerializeFMUstate", b) {
-            Ok(snap) => {
-                *state = Box::into_raw(Box::new(snap)) as *mut c_void;
-                Status::Ok
-            }
-            Err(s) => s,
-        }
-    })
+    state::deserialize(&STATE, c, bytes, size, state)
 }
 
 #[no_mangle]
@@ -551,6 +449,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
             );
             return Status::Discard;
         }
+        // SAFETY: non-null (checked above) and writable (the importer's contract).
         *value = i.model.last_successful_time();
         Status::Ok
     })
@@ -591,6 +490,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
             );
             return Status::Discard;
         }
+        // SAFETY: non-null (checked above) and writable (the importer's contract).
         *value = c_int::from(i.model.failed());
         Status::Ok
     })

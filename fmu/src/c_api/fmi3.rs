@@ -3,10 +3,11 @@
 //! and derivatives answer `fmi3Error` (or NULL for the other instantiate functions) with the reason logged.
 #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
 
-use crate::ffi::{slice, slice_mut, string, with};
+pub use super::callbacks::Fmi3LogMessage;
+use super::callbacks::{fmi3_log_error, Fmi3Callback};
+use super::{free_instance, hand_out_strings, slice, slice_mut, state, string, with};
 use crate::layer::{masks, Instance, Logger, Status};
-use crate::model::{Model, Snapshot};
-use std::ffi::{c_char, c_int, c_void, CString};
+use std::ffi::{c_char, c_int, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
@@ -15,28 +16,6 @@ pub type Fmi3Status = c_int;
 pub type Fmi3ValueReference = u32;
 /// `fmi3Boolean` is C's `bool`: read as a byte, never trusted to be 0 or 1.
 pub type Fmi3Boolean = u8;
-
-/// `fmi3LogMessageCallback`.
-pub type Fmi3LogMessage = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
-
-pub(crate) fn log(
-    f: Fmi3LogMessage,
-    env: *mut c_void,
-    status: Status,
-    category: &str,
-    message: &str,
-) {
-    let clean = |s: &str| CString::new(s.replace('\0', " ")).expect("NULs removed");
-    let (category, message) = (clean(category), clean(message));
-    // SAFETY: the importer's callback with valid NUL-terminated strings.
-    unsafe { f(env, status as c_int, category.as_ptr(), message.as_ptr()) }
-}
-
-fn log_static(f: Option<Fmi3LogMessage>, env: *mut c_void, message: &str) {
-    if let Some(f) = f {
-        log(f, env, Status::Error, "logStatusError", message);
-    }
-}
 
 #[no_mangle]
 pub extern "C" fn fmi3GetVersion() -> *const c_char {
@@ -72,7 +51,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
 ) -> Fmi3Instance {
     let r = catch_unwind(AssertUnwindSafe(|| {
         let fail = |why: &str| {
-            log_static(
+            fmi3_log_error(
                 log_message,
                 instance_environment,
                 &format!("fmi3InstantiateCoSimulation: {why}"),
@@ -94,10 +73,10 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         let Some(resources) = string(resource_path) else {
             return fail("resource path is NULL");
         };
-        let logger = Logger::Fmi3 {
+        let logger = Logger::Callback(Box::new(Fmi3Callback {
             f: log_message,
             env: instance_environment,
-        };
+        }));
         match Instance::new(3, &name, &PathBuf::from(resources), &token, logger) {
             Ok(mut inst) => {
                 inst.logging_on = logging_on != 0;
@@ -121,7 +100,7 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     log_message: Option<Fmi3LogMessage>,
 ) -> Fmi3Instance {
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        log_static(
+        fmi3_log_error(
             log_message,
             instance_environment,
             "fmi3InstantiateModelExchange: this FMU is Co-Simulation only",
@@ -144,7 +123,7 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     _unlock_preemption: *mut c_void,
 ) -> Fmi3Instance {
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        log_static(
+        fmi3_log_error(
             log_message,
             instance_environment,
             "fmi3InstantiateScheduledExecution: this FMU is Co-Simulation only",
@@ -155,9 +134,7 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3FreeInstance(c: Fmi3Instance) {
-    if !c.is_null() {
-        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(c as *mut Instance))));
-    }
+    free_instance(c)
 }
 
 #[no_mangle]
@@ -270,13 +247,7 @@ pub unsafe extern "C" fn fmi3GetString(
                 &format!("nValues = {n_values}, expected {}", v.len()),
             );
         }
-        i.strings = v
-            .iter()
-            .map(|x| CString::new(x.replace('\0', " ")).expect("NULs removed"))
-            .collect();
-        for (o, cs) in out.iter_mut().zip(&i.strings) {
-            *o = cs.as_ptr();
-        }
+        hand_out_strings(i, &v, out);
         s
     })
 }
@@ -444,48 +415,29 @@ pub unsafe extern "C" fn fmi3SetBinary(
     })
 }
 
+const STATE: state::Names = state::Names {
+    get: "fmi3GetFMUState",
+    set: "fmi3SetFMUState",
+    free: "fmi3FreeFMUState",
+    size: "fmi3SerializedFMUStateSize",
+    serialize: "fmi3SerializeFMUState",
+    deserialize: "fmi3DeserializeFMUState",
+    state: "FMUState",
+};
+
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetFMUState(c: Fmi3Instance, state: *mut *mut c_void) -> Fmi3Status {
-    with(c, "fmi3GetFMUState", |i| {
-        if state.is_null() {
-            return i.refuse("fmi3GetFMUState", "NULL FMUState pointer");
-        }
-        match i.get_fmu_state("fmi3GetFMUState") {
-            Ok(snap) => {
-                if (*state).is_null() {
-                    *state = Box::into_raw(Box::new(snap)) as *mut c_void;
-                } else {
-                    *(*state as *mut Snapshot) = snap;
-                }
-                Status::Ok
-            }
-            Err(s) => s,
-        }
-    })
+    state::get(&STATE, c, state)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetFMUState(c: Fmi3Instance, state: *mut c_void) -> Fmi3Status {
-    with(c, "fmi3SetFMUState", |i| {
-        if state.is_null() {
-            return i.refuse("fmi3SetFMUState", "NULL FMUState");
-        }
-        i.set_fmu_state("fmi3SetFMUState", &*(state as *const Snapshot))
-    })
+    state::set(&STATE, c, state)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3FreeFMUState(c: Fmi3Instance, state: *mut *mut c_void) -> Fmi3Status {
-    with(c, "fmi3FreeFMUState", |i| {
-        if let Err(s) = i.allow("fmi3FreeFMUState", masks::STATE_OBJECTS) {
-            return s;
-        }
-        if !state.is_null() && !(*state).is_null() {
-            drop(Box::from_raw(*state as *mut Snapshot));
-            *state = std::ptr::null_mut();
-        }
-        Status::Ok
-    })
+    state::free(&STATE, c, state)
 }
 
 #[no_mangle]
@@ -494,16 +446,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     state: *mut c_void,
     size: *mut usize,
 ) -> Fmi3Status {
-    with(c, "fmi3SerializedFMUStateSize", |i| {
-        if let Err(s) = i.allow("fmi3SerializedFMUStateSize", masks::STATE_OBJECTS) {
-            return s;
-        }
-        if state.is_null() || size.is_null() {
-            return i.refuse("fmi3SerializedFMUStateSize", "NULL argument");
-        }
-        *size = Model::serialize(&*(state as *const Snapshot)).len();
-        Status::Ok
-    })
+    state::size(&STATE, c, state, size)
 }
 
 #[no_mangle]
@@ -513,26 +456,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     bytes: *mut u8,
     size: usize,
 ) -> Fmi3Status {
-    with(c, "fmi3SerializeFMUState", |i| {
-        if let Err(s) = i.allow("fmi3SerializeFMUState", masks::STATE_OBJECTS) {
-            return s;
-        }
-        if state.is_null() || bytes.is_null() {
-            return i.refuse("fmi3SerializeFMUState", "NULL argument");
-        }
-        let b = Model::serialize(&*(state as *const Snapshot));
-        if b.len() != size {
-            return i.refuse(
-                "fmi3SerializeFMUState",
-                &format!(
-                    "buffer of {size} bytes, the state needs {} (fmi3SerializedFMUStateSize)",
-                    b.len()
-                ),
-            );
-        }
-        std::ptr::copy_nonoverlapping(b.as_ptr(), bytes, size);
-        Status::Ok
-    })
+    state::serialize(&STATE, c, state, bytes, size)
 }
 
 #[no_mangle]
@@ -542,18 +466,7 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     size: usize,
     state: *mut *mut c_void,
 ) -> Fmi3Status {
-    with(c, "fmi3DeserializeFMUState", |i| {
-        let (Some(b), false) = (slice(bytes, size), state.is_null()) else {
-            return i.refuse("fmi3DeserializeFMUState", "NULL argument");
-        };
-        match i.deserialize_fmu_state("fmi3DeserializeFMUState", b) {
-            Ok(snap) => {
-                *state = Box::into_raw(Box::new(snap)) as *mut c_void;
-                Status::Ok
-            }
-            Err(s) => s,
-        }
-    })
+    state::deserialize(&STATE, c, bytes, size, state)
 }
 
 /// One communication step. On a blow-up: `fmi3Discard`, `terminateSimulation` true, `earlyReturn` true when
@@ -583,6 +496,7 @@ pub unsafe extern "C" fn fmi3DoStep(
             current_communication_point,
             communication_step_size,
         );
+        // SAFETY: all four non-null (checked above) and writable (the importer's contract).
         *event_handling_needed = 0;
         *terminate_simulation = u8::from(info.terminate);
         *early_return = u8::from(info.early_return);
