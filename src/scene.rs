@@ -1,0 +1,5 @@
+//! Scene files: what to simulate. The code is being split by section; for now it all lives in `validate`.
+
+mod validate;
+
+pub use validate::*;
