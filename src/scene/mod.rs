@@ -3,3 +3,6 @@
 mod validate;
 
 pub use validate::*;
+
+#[cfg(test)]
+mod tests;
