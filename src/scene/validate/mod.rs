@@ -1,8 +1,8 @@
-//! Scene files: what to simulate. TOML (or JSON), typed with serde, described by `schemas/scene.schema.json`
-//! (generated from these types), validated once into the core's [`Params`], [`Geometry`] and [`Probe`]s.
-//!
-//! Every field states its unit and default. A scene says only what it needs.
+//! Validation: a [`SceneFile`] as written becomes the [`Scene`] the core and the runner take. Every field is
+//! checked once and its defaults resolved into the core's [`Params`], [`Geometry`] and [`Probe`]s; the first bad
+//! field found is the error.
 
+use crate::scene::error::SceneError;
 use crate::scene::schema::{PaddleKindSpec, ProbeSpec, SceneFile};
 use crate::sph::paddle::PaddleType;
 use crate::sph::{
@@ -10,7 +10,6 @@ use crate::sph::{
     ParticleShifting, Probe, ProbeKind, Tank, TimeStepControl, WallId,
 };
 use crate::sph::{PaddleGeom, PaddleMotion};
-use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
 fn non_negative<E>(bad: &impl Fn(&str, String) -> E, field: &str, v: Option<f64>) -> Result<(), E> {
@@ -113,119 +112,8 @@ impl Scene {
     }
 }
 
-/// Why a scene was rejected.
-#[derive(Debug, thiserror::Error)]
-pub enum SceneError {
-    #[error("{file}: cannot read: {source}")]
-    Read {
-        file: PathBuf,
-        source: std::io::Error,
-    },
-    #[error("{file}: {reason}")]
-    Parse { file: PathBuf, reason: String },
-    #[error("{file}: --set {set}: {reason}")]
-    Override {
-        file: PathBuf,
-        set: String,
-        reason: String,
-    },
-    #[error("{file}: field `{field}`: {reason}")]
-    Invalid {
-        file: PathBuf,
-        field: String,
-        reason: String,
-    },
-}
-
 /// Largest particle count a scene may ask for; beyond this it is almost surely a units mistake.
 pub const MAX_PARTICLES: f64 = 20e6;
-
-impl Scene {
-    /// Read, override (`key.path=value`, TOML values; array elements by index, e.g. `fluid.0.width_m=0.2`),
-    /// parse and validate a scene file.
-    pub fn load(path: &Path, overrides: &[String]) -> Result<Scene, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError::Read {
-            file: path.into(),
-            source: e,
-        })?;
-        Scene::from_text(path, &text, overrides)
-    }
-
-    /// As [`Scene::load`], from text already read. JSON when the path ends in `.json`, else TOML.
-    pub fn from_text(path: &Path, text: &str, overrides: &[String]) -> Result<Scene, SceneError> {
-        let file = path.to_path_buf();
-        let parse_err = |reason: String| SceneError::Parse {
-            file: file.clone(),
-            reason,
-        };
-        let mut value: toml::Value = if path.extension().is_some_and(|e| e == "json") {
-            let j: serde_json::Value =
-                serde_json::from_str(text).map_err(|e| parse_err(format!("JSON: {e}")))?;
-            toml::Value::try_from(j).map_err(|e| parse_err(format!("JSON: {e}")))?
-        } else {
-            toml::Value::Table(
-                text.parse::<toml::Table>()
-                    .map_err(|e| parse_err(e.to_string()))?,
-            )
-        };
-        for set in overrides {
-            apply_override(&mut value, set).map_err(|reason| SceneError::Override {
-                file: file.clone(),
-                set: set.clone(),
-                reason,
-            })?;
-        }
-        let spec: SceneFile =
-            SceneFile::deserialize(value).map_err(|e| parse_err(e.to_string()))?;
-        spec.validate(path)
-    }
-}
-
-/// Set `a.b.c=value` in a TOML tree, creating tables on the way.
-fn apply_override(root: &mut toml::Value, set: &str) -> Result<(), String> {
-    let (key, raw) = set.split_once('=').ok_or("expected key.path=value")?;
-    let key = key.trim();
-    if key.is_empty() {
-        return Err("empty key".into());
-    }
-    let value = match format!("v = {}", raw.trim()).parse::<toml::Table>() {
-        Ok(mut t) => t
-            .remove("v")
-            .unwrap_or(toml::Value::String(raw.trim().into())),
-        Err(_) => toml::Value::String(raw.trim().to_string()),
-    };
-    let parts: Vec<&str> = key.split('.').collect();
-    let mut cur = root;
-    for (k, part) in parts.iter().enumerate() {
-        let last = k + 1 == parts.len();
-        cur = match cur {
-            toml::Value::Table(t) => {
-                if last {
-                    t.insert(part.to_string(), value);
-                    return Ok(());
-                }
-                t.entry(part.to_string())
-                    .or_insert_with(|| toml::Value::Table(Default::default()))
-            }
-            toml::Value::Array(a) => {
-                let i: usize = part
-                    .parse()
-                    .map_err(|_| format!("`{part}` indexes an array: use a number"))?;
-                let len = a.len();
-                let slot = a
-                    .get_mut(i)
-                    .ok_or(format!("index {i} out of range (length {len})"))?;
-                if last {
-                    *slot = value;
-                    return Ok(());
-                }
-                slot
-            }
-            _ => return Err(format!("`{}` is not a table", parts[..k].join("."))),
-        };
-    }
-    unreachable!("the loop returns at the last part")
-}
 
 impl SceneFile {
     /// Check every field once and resolve defaults into the core's types.
