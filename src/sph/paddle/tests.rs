@@ -72,12 +72,9 @@ fn second_order_stroke_is_madsens_and_small_in_deep_water() {
 fn transfer_functions_have_their_shallow_and_deep_limits() {
     // Shallow water: piston H/S → kd, flap H/S → kd/2; deep water: piston → 2, flap → 2.
     let (k, d) = (0.01, 1.0);
+    assert!((transfer_height_over_stroke(PaddleType::Piston, k, d) / (k * d) - 1.0).abs() < 1e-3);
     assert!(
-        (transfer_height_over_stroke(PaddleType::Piston, k, d) / (k * d) - 1.0).abs() < 1e-3
-    );
-    assert!(
-        (transfer_height_over_stroke(PaddleType::Flap, k, d) / (0.5 * k * d) - 1.0).abs()
-            < 1e-3
+        (transfer_height_over_stroke(PaddleType::Flap, k, d) / (0.5 * k * d) - 1.0).abs() < 1e-3
     );
     for kind in [PaddleType::Piston, PaddleType::Flap] {
         assert!((transfer_height_over_stroke(kind, 20.0, 1.0) - 2.0).abs() < 0.11);
@@ -212,8 +209,7 @@ fn sampled_signal_meets_its_rows_and_brakes_to_rest() {
 fn dispersion_and_stroke_match_the_reference_table() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../shared/reference/waves/regular_wave_cases.csv");
-    let text =
-        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut rows = 0;
     for line in text
         .lines()
