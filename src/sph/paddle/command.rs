@@ -84,12 +84,7 @@ impl CommandDrive {
     /// The brake segment after the last knot.
     fn brake(&self) -> (Knot, Knot) {
         let k = *self.knots.last().expect("the first knot is never removed");
-        let end = Knot {
-            t: k.t + self.limits.brake_s,
-            x: k.x + 0.5 * k.u * self.limits.brake_s,
-            u: 0.0,
-        };
-        (k, end)
+        (k, k.brake_end(self.limits.brake_s))
     }
 
     /// Accept `cmd` at simulated time `now_s`, or say why not (and change nothing).
@@ -134,14 +129,7 @@ impl CommandDrive {
             x: x_m,
             u: u_m_s,
         };
-        let brake_end = {
-            let b = self.limits.brake_s;
-            Knot {
-                t: to.t + b,
-                x: to.x + 0.5 * to.u * b,
-                u: 0.0,
-            }
-        };
+        let brake_end = to.brake_end(self.limits.brake_s);
         let (x1, u1) = hermite_extremes(&from, &to);
         let (x2, u2) = if self.limits.brake_s > 0.0 {
             hermite_extremes(&to, &brake_end)

@@ -11,6 +11,20 @@ pub(crate) struct Knot {
     pub(super) u: f64,
 }
 
+impl Knot {
+    /// Where braking from this knot to rest over `brake_s` ends: at rest, `u·brake_s/2` further on, so that the
+    /// Hermite between the two decelerates evenly. The one brake both the sampled and the command drive take
+    /// after their last knot.
+    #[inline]
+    pub(super) fn brake_end(&self, brake_s: f64) -> Knot {
+        Knot {
+            t: self.t + brake_s,
+            x: self.x + 0.5 * self.u * brake_s,
+            u: 0.0,
+        }
+    }
+}
+
 /// Hermite position and velocity between knots `a` and `b` at time `t`.
 #[inline]
 pub(super) fn hermite(a: &Knot, b: &Knot, t: f64) -> (f64, f64) {

@@ -49,11 +49,11 @@ impl PaddleDrive for Sampled {
         let (x, u) = if t_s <= first.t {
             (first.x, 0.0)
         } else if t_s >= last.t {
-            // Brake to rest, then hold.
+            // Brake to rest, then hold. The brake's end time takes a 1e-9 s floor here (the command drive's
+            // does not); its position is the shared one.
             let end = Knot {
                 t: last.t + self.brake.max(1e-9),
-                x: last.x + 0.5 * last.u * self.brake,
-                u: 0.0,
+                ..last.brake_end(self.brake)
             };
             if t_s < end.t {
                 hermite(&last, &end, t_s)
