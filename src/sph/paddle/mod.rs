@@ -1,13 +1,14 @@
-//! The wavemaker: a vertical piston of paddle particles, and what drives it.
+//! The wavemaker: a wall of paddle particles that moves as a piston or as a flap hinged at the bed, and what
+//! drives it.
 //!
-//! A drive gives the paddle's displacement from rest X(t) (m, positive into the flume) and velocity U(t) (m/s).
-//! Every drive here is C¹ from t = 0 (X(0) = U(0) = 0): jumps in position or velocity blow SPH up, which is why
-//! the seed smooths its irregular signal.
+//! A drive gives the paddle's displacement from rest X(t) (m, positive into the flume; for a flap, at the still
+//! water level) and velocity U(t) (m/s). Every drive here is C¹ from t = 0 (X(0) = U(0) = 0): jumps in position
+//! or velocity blow SPH up, which is why the seed smooths its irregular signal.
 //!
 //! This file holds the contract ([`PaddleDrive`], [`PaddleState`]) and the ramp every start uses; the scene's
 //! [`PaddleMotion`] is in `motion`, the linear wave theory in `theory`, one file per drive family (`solitary`,
 //! `regular`, `irregular`, `sampled`, `command`), and the Hermite path the sampled and command drives share in
-//! `hermite`. Every item keeps its public path `sph::paddle::X`.
+//! `hermite`. Every public item is re-exported here, at `sph::paddle::X`.
 
 mod command;
 mod hermite;
