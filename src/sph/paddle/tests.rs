@@ -129,17 +129,21 @@ fn spectral_sea_has_its_significant_height_and_is_reproducible() {
         SeaSpectrum::PiersonMoskowitz,
         SeaSpectrum::Jonswap { gamma: None },
     ] {
-        let sea = SpectralSea::new(
-            PaddleType::Piston,
-            spectrum,
-            0.08,
-            1.2,
-            0.65,
-            64,
-            7,
-            2.4,
-            9.81,
-        );
+        // H_s 0.08 m, T_p 1.2 s, d 0.65 m, 64 components, ramp 2.4 s; only the seed varies.
+        let sea_of = |seed| {
+            SpectralSea::new(
+                PaddleType::Piston,
+                spectrum,
+                0.08,
+                1.2,
+                0.65,
+                64,
+                seed,
+                2.4,
+                9.81,
+            )
+        };
+        let sea = sea_of(7);
         let m0: f64 = sea.surface.iter().map(|(a, _)| 0.5 * a * a).sum();
         assert!((4.0 * m0.sqrt() - 0.08).abs() < 1e-12);
         // The largest component sits at the peak frequency.
@@ -154,29 +158,9 @@ fn spectral_sea_has_its_significant_height_and_is_reproducible() {
             peak.1
         );
         check_c1(&sea, 8.0);
-        let again = SpectralSea::new(
-            PaddleType::Piston,
-            spectrum,
-            0.08,
-            1.2,
-            0.65,
-            64,
-            7,
-            2.4,
-            9.81,
-        );
+        let again = sea_of(7);
         assert_eq!(sea.at(5.0), again.at(5.0));
-        let other = SpectralSea::new(
-            PaddleType::Piston,
-            spectrum,
-            0.08,
-            1.2,
-            0.65,
-            64,
-            8,
-            2.4,
-            9.81,
-        );
+        let other = sea_of(8);
         assert_ne!(sea.at(5.0), other.at(5.0));
     }
 }
