@@ -1,0 +1,34 @@
+//! The schema tags: the `schema` field every message carries, whose only value is its schema name and version.
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+/// A one-value enum whose only value is the schema name: serde refuses any other, schemars writes it as the only
+/// allowed value.
+macro_rules! schema_tag {
+    ($name:ident, $value:literal) => {
+        #[doc = concat!("Always `\"", $value, "\"`.")]
+        #[derive(
+            Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema,
+        )]
+        pub enum $name {
+            #[default]
+            #[serde(rename = $value)]
+            V1,
+        }
+        impl $name {
+            pub const NAME: &'static str = $value;
+        }
+    };
+}
+
+schema_tag!(PaddleCmdSchema, "sphflume.paddle_cmd.v1");
+schema_tag!(GaugesSchema, "sphflume.gauges.v1");
+schema_tag!(WallLoadsSchema, "sphflume.wall_loads.v1");
+schema_tag!(StatusSchema, "sphflume.status.v1");
+schema_tag!(StepRequestSchema, "sphflume.step_request.v1");
+schema_tag!(ControlReplySchema, "sphflume.control_reply.v1");
+schema_tag!(RejectedSchema, "sphflume.rejected.v1");
+schema_tag!(ControlEventSchema, "sphflume.control_event.v1");
+schema_tag!(WorkRequestSchema, "sphflume.work_request.v1");
+schema_tag!(WorkReplySchema, "sphflume.work_reply.v1");
