@@ -1,0 +1,77 @@
+//! What `sphflume run --record` records from a bare flume: outputs and status at every row, particles at their
+//! interval, and a failed run's last status.
+
+use super::writer::Recorder;
+use crate::scene::Scene;
+use crate::sph::Flume;
+use crate::wire::{StatusMsg, Topic};
+use std::collections::BTreeMap;
+
+/// What `sphflume run --record` records: outputs and status at every row, particles at their interval.
+pub struct RunRecorder {
+    pub recorder: Recorder,
+    pub id: String,
+}
+
+impl RunRecorder {
+    fn status(&mut self, scene: &Scene, flume: &Flume) -> Result<(), String> {
+        let st = flume.stats();
+        let msg = StatusMsg {
+            schema: Default::default(),
+            id: self.id.clone(),
+            mode: crate::wire::Mode::Batch,
+            paused: false,
+            finished: flume.time() >= scene.end_time_s,
+            lag_s: 0.0,
+            dropped_inbound: 0,
+            last_error: flume.failure().map(|e| e.to_string()),
+            sim: crate::cosim::Status {
+                t_s: flume.time(),
+                step: st.steps,
+                dt_s: st.last_dt_s,
+                particles: flume.particles().len(),
+                accepted_commands: 0,
+                rejected_commands: BTreeMap::new(),
+                last_rejection: None,
+                failure: flume.failure().cloned(),
+            },
+        };
+        self.recorder.write(Topic::Status, flume.time(), &msg)
+    }
+}
+
+impl crate::run::RowSink for RunRecorder {
+    fn row(&mut self, scene: &Scene, flume: &Flume) -> Result<(), String> {
+        let o = crate::cosim::outputs_of(scene, flume);
+        self.recorder.outputs(&self.id, &o)?;
+        self.status(scene, flume)?;
+        self.recorder.particles_if_due(flume)
+    }
+    fn finish(&mut self, flume: &Flume) -> Result<(), String> {
+        if flume.failure().is_some() {
+            // The scene is not at hand here; a failed run's status says so through `last_error`.
+            let st = StatusMsg {
+                schema: Default::default(),
+                id: self.id.clone(),
+                mode: crate::wire::Mode::Batch,
+                paused: false,
+                finished: true,
+                lag_s: 0.0,
+                dropped_inbound: 0,
+                last_error: flume.failure().map(|e| e.to_string()),
+                sim: crate::cosim::Status {
+                    t_s: flume.time(),
+                    step: flume.stats().steps,
+                    dt_s: flume.stats().last_dt_s,
+                    particles: flume.particles().len(),
+                    accepted_commands: 0,
+                    rejected_commands: BTreeMap::new(),
+                    last_rejection: None,
+                    failure: flume.failure().cloned(),
+                },
+            };
+            self.recorder.write(Topic::Status, flume.time(), &st)?;
+        }
+        self.recorder.finish()
+    }
+}

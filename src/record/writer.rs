@@ -1,0 +1,203 @@
+//! The MCAP writer: one channel per topic with its JSON Schema, the scene as metadata, zstd chunks finished at
+//! least every [`FLUSH_INTERVAL`] of wall time so that a killed process leaves a readable file.
+
+use super::scene::SCENE_METADATA;
+use crate::cosim::Outputs;
+use crate::sph::Flume;
+use crate::wire::{GaugesMsg, PointCloud, SceneInfo, Topic, WallLoadsMsg};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// Longest wall time between finished chunks.
+pub const FLUSH_INTERVAL: Duration = Duration::from_millis(500);
+/// Chunks are finished once they hold this many bytes (uncompressed).
+pub const CHUNK_BYTES: u64 = 256 * 1024;
+
+/// Simulated time (s) as MCAP log time (ns).
+pub fn log_time_ns(t_s: f64) -> u64 {
+    (t_s.max(0.0) * 1e9).round() as u64
+}
+
+/// An MCAP file being written.
+pub struct Recorder {
+    path: PathBuf,
+    writer: Option<mcap::Writer<BufWriter<File>>>,
+    channels: BTreeMap<Topic, u16>,
+    sequence: u32,
+    last_flush: Instant,
+    /// Messages written since the last finished chunk.
+    dirty: bool,
+    /// Record the particles every this many seconds of simulated time (`None`: never).
+    particles_every_s: Option<f64>,
+    next_particles_s: f64,
+}
+
+fn mcap_err(path: &Path) -> impl Fn(mcap::McapError) -> String + '_ {
+    move |e| format!("{}: MCAP: {e}", path.display())
+}
+
+impl Recorder {
+    /// Create `path` and write the scene into it.
+    pub fn create(
+        path: &Path,
+        scene: &SceneInfo,
+        id: &str,
+        mode: &str,
+        particles_every_s: Option<f64>,
+    ) -> Result<Recorder, String> {
+        if let Some(p) = particles_every_s {
+            if !(p.is_finite() && p > 0.0) {
+                return Err(format!("--record-particles: {p} s is not a positive time"));
+            }
+        }
+        let file = File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut w = mcap::WriteOptions::new()
+            .compression(Some(mcap::Compression::Zstd))
+            .chunk_size(Some(CHUNK_BYTES))
+            .profile("")
+            .library(concat!("sphflume ", env!("CARGO_PKG_VERSION")))
+            .create(BufWriter::new(file))
+            .map_err(mcap_err(path))?;
+        let mut meta = BTreeMap::new();
+        meta.insert("source".into(), scene.source.clone());
+        meta.insert("text".into(), scene.text.clone());
+        meta.insert(
+            "overrides".into(),
+            serde_json::to_string(&scene.overrides).expect("strings serialise"),
+        );
+        meta.insert("fingerprint".into(), scene.fingerprint.clone());
+        meta.insert("interval_s".into(), format!("{}", scene.interval_s));
+        meta.insert("id".into(), id.to_string());
+        meta.insert("mode".into(), mode.to_string());
+        meta.insert("version".into(), env!("CARGO_PKG_VERSION").to_string());
+        w.write_metadata(&mcap::records::Metadata {
+            name: SCENE_METADATA.into(),
+            metadata: meta,
+        })
+        .map_err(mcap_err(path))?;
+        let mut channels = BTreeMap::new();
+        for t in Topic::ALL {
+            if t == Topic::Particles && particles_every_s.is_none() {
+                continue;
+            }
+            let schema = w
+                .add_schema(t.schema_name(), "jsonschema", t.schema_json().as_bytes())
+                .map_err(mcap_err(path))?;
+            let ch = w
+                .add_channel(schema, t.name(), "json", &BTreeMap::new())
+                .map_err(mcap_err(path))?;
+            channels.insert(t, ch);
+        }
+        w.flush().map_err(mcap_err(path))?;
+        Ok(Recorder {
+            path: path.to_path_buf(),
+            writer: Some(w),
+            channels,
+            sequence: 0,
+            last_flush: Instant::now(),
+            dirty: false,
+            particles_every_s,
+            next_particles_s: 0.0,
+        })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Record `msg` on `topic` at simulated time `t_s`.
+    pub fn write<T: Serialize>(&mut self, topic: Topic, t_s: f64, msg: &T) -> Result<(), String> {
+        let bytes = serde_json::to_vec(msg).expect("a message serialises");
+        self.write_bytes(topic, t_s, &bytes)
+    }
+
+    /// Record a message already serialised (it must match the topic's schema).
+    pub fn write_bytes(&mut self, topic: Topic, t_s: f64, bytes: &[u8]) -> Result<(), String> {
+        let Some(&channel_id) = self.channels.get(&topic) else {
+            return Ok(());
+        };
+        let Some(w) = self.writer.as_mut() else {
+            return Err(format!(
+                "{}: the recording is finished",
+                self.path.display()
+            ));
+        };
+        self.sequence = self.sequence.wrapping_add(1);
+        let log_time = log_time_ns(t_s);
+        w.write_to_known_channel(
+            &mcap::records::MessageHeader {
+                channel_id,
+                sequence: self.sequence,
+                log_time,
+                publish_time: log_time,
+            },
+            bytes,
+        )
+        .map_err(mcap_err(&self.path))?;
+        self.dirty = true;
+        self.flush_if_due()
+    }
+
+    /// How long until [`Recorder::flush_if_due`] would finish the chunk (`None`: it holds nothing). An idle
+    /// writer waits at most this long, so that a chunk is finished within [`FLUSH_INTERVAL`] of its first message
+    /// even when nothing more is written.
+    pub fn flush_due_in(&self) -> Option<Duration> {
+        self.dirty
+            .then(|| FLUSH_INTERVAL.saturating_sub(self.last_flush.elapsed()))
+    }
+
+    /// Finish the chunk if it holds messages and [`FLUSH_INTERVAL`] has passed since the last one.
+    pub fn flush_if_due(&mut self) -> Result<(), String> {
+        if self.dirty && self.last_flush.elapsed() >= FLUSH_INTERVAL {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Record gauges and wall loads.
+    pub fn outputs(&mut self, id: &str, o: &Outputs) -> Result<(), String> {
+        self.write(Topic::Gauges, o.t_s, &GaugesMsg::from_outputs(id, o))?;
+        self.write(Topic::WallLoads, o.t_s, &WallLoadsMsg::from_outputs(id, o))
+    }
+
+    /// Record the particles if one interval has passed since the last time.
+    pub fn particles_if_due(&mut self, flume: &Flume) -> Result<(), String> {
+        let Some(every) = self.particles_every_s else {
+            return Ok(());
+        };
+        let t = flume.time();
+        if t + 1e-12 < self.next_particles_s {
+            return Ok(());
+        }
+        self.next_particles_s = (((t / every) + 1e-9).floor() + 1.0) * every;
+        self.write(Topic::Particles, t, &PointCloud::of(t, flume.particles()))
+    }
+
+    /// Finish the current chunk and flush to the file.
+    pub fn flush(&mut self) -> Result<(), String> {
+        self.last_flush = Instant::now();
+        self.dirty = false;
+        match self.writer.as_mut() {
+            Some(w) => w.flush().map_err(mcap_err(&self.path)),
+            None => Ok(()),
+        }
+    }
+
+    /// Write the summary and close the file.
+    pub fn finish(&mut self) -> Result<(), String> {
+        match self.writer.take() {
+            Some(mut w) => w.finish().map(|_| ()).map_err(mcap_err(&self.path)),
+            None => Ok(()),
+        }
+    }
+}
+
+impl Drop for Recorder {
+    fn drop(&mut self) {
+        let _ = self.finish();
+    }
+}
