@@ -148,6 +148,16 @@ pub fn scene_fingerprint(s: &Scene) -> u64 {
     )
 }
 
+/// Whether `scene` has a paddle that takes `paddle/cmd`: one whose motion is `external`. What
+/// [`Component::takes_commands`] and a recording's or `ctl/state`'s scene say.
+pub fn takes_commands(scene: &Scene) -> bool {
+    scene.geometry.tank.paddle.is_some()
+        && matches!(
+            scene.paddle_motion,
+            crate::sph::PaddleMotion::External { .. }
+        )
+}
+
 /// The co-simulation component.
 #[derive(Clone)]
 pub struct Component {
@@ -199,13 +209,9 @@ impl Component {
     pub fn time(&self) -> f64 {
         self.flume.time()
     }
-    /// Whether the scene's paddle takes external commands.
+    /// Whether the scene's paddle takes external commands ([`takes_commands`]).
     pub fn takes_commands(&self) -> bool {
-        self.scene.geometry.tank.paddle.is_some()
-            && matches!(
-                self.scene.paddle_motion,
-                crate::sph::PaddleMotion::External { .. }
-            )
+        takes_commands(&self.scene)
     }
 
     /// Hand the paddle one command; see the module docs for what is rejected.

@@ -51,11 +51,7 @@ pub fn load_scene(
         fingerprint: format!("{:016x}", crate::cosim::scene_fingerprint(&scene)),
         end_time_s: scene.end_time_s,
         interval_s,
-        takes_commands: scene.geometry.tank.paddle.is_some()
-            && matches!(
-                scene.paddle_motion,
-                crate::sph::PaddleMotion::External { .. }
-            ),
+        takes_commands: crate::cosim::takes_commands(&scene),
     };
     Ok((scene, info))
 }
