@@ -1,7 +1,7 @@
 //! The sweep's side: find workers by their liveliness tokens and ask one of them, telling a refusal from a failure.
 
-use super::session::zerr;
-use crate::bus::config::{zenoh_config, NetOptions};
+use super::session::open;
+use crate::bus::config::NetOptions;
 use crate::bus::keys::WorkerKeys;
 use crate::wire::{WorkReply, WorkRequest};
 use std::collections::BTreeSet;
@@ -38,9 +38,7 @@ pub struct WorkerClient {
 
 impl WorkerClient {
     pub fn connect(net: &NetOptions) -> Result<WorkerClient, String> {
-        let session = zenoh::open(zenoh_config(net)?)
-            .wait()
-            .map_err(zerr("open"))?;
+        let session = open(net)?;
         Ok(WorkerClient { session })
     }
 

@@ -14,7 +14,7 @@
 //!
 //! The files: `worker` (the session, queryable and run thread of `sphflume worker`), `serving` (one request
 //! carried out), `request` (a request made from a scene file), `client` (finding and asking workers), `spread`
-//! (a sweep over them), `session` (the wording of zenoh's errors).
+//! (a sweep over them), `session` (the zenoh session both sides open).
 
 mod client;
 mod request;

@@ -2,8 +2,8 @@
 //! arrives while another runs is refused as busy, from zenoh's thread.
 
 use super::serving::{Counters, Serving};
-use super::session::zerr;
-use crate::bus::config::{zenoh_config, NetOptions};
+use super::session::{open, zerr};
+use crate::bus::config::NetOptions;
 use crate::bus::keys::WorkerKeys;
 use crate::bus::service::ServiceThread;
 use crate::wire::WorkReply;
@@ -44,9 +44,7 @@ impl Worker {
     ) -> Result<Worker, String> {
         let keys = WorkerKeys::new(&o.id)?;
         let pool = crate::run::thread_pool(o.threads)?;
-        let session = zenoh::open(zenoh_config(&o.net)?)
-            .wait()
-            .map_err(zerr("open"))?;
+        let session = open(&o.net)?;
         let (tx, rx) = mpsc::sync_channel::<Inbound>(1);
         let busy = Arc::new(AtomicBool::new(false));
         let counters = Arc::new(Counters::default());
