@@ -14,14 +14,15 @@ pub struct RunRecorder {
 }
 
 impl RunRecorder {
-    fn status(&mut self, scene: &Scene, flume: &Flume) -> Result<(), String> {
+    /// Record the flume's status now; `finished` as the caller knows it.
+    fn status(&mut self, flume: &Flume, finished: bool) -> Result<(), String> {
         let st = flume.stats();
         let msg = StatusMsg {
             schema: Default::default(),
             id: self.id.clone(),
             mode: crate::wire::Mode::Batch,
             paused: false,
-            finished: flume.time() >= scene.end_time_s,
+            finished,
             lag_s: 0.0,
             dropped_inbound: 0,
             last_error: flume.failure().map(|e| e.to_string()),
@@ -44,33 +45,13 @@ impl crate::run::RowSink for RunRecorder {
     fn row(&mut self, scene: &Scene, flume: &Flume) -> Result<(), String> {
         let o = crate::cosim::outputs_of(scene, flume);
         self.recorder.outputs(&self.id, &o)?;
-        self.status(scene, flume)?;
+        self.status(flume, flume.time() >= scene.end_time_s)?;
         self.recorder.particles_if_due(flume)
     }
     fn finish(&mut self, flume: &Flume) -> Result<(), String> {
         if flume.failure().is_some() {
             // The scene is not at hand here; a failed run's status says so through `last_error`.
-            let st = StatusMsg {
-                schema: Default::default(),
-                id: self.id.clone(),
-                mode: crate::wire::Mode::Batch,
-                paused: false,
-                finished: true,
-                lag_s: 0.0,
-                dropped_inbound: 0,
-                last_error: flume.failure().map(|e| e.to_string()),
-                sim: crate::cosim::Status {
-                    t_s: flume.time(),
-                    step: flume.stats().steps,
-                    dt_s: flume.stats().last_dt_s,
-                    particles: flume.particles().len(),
-                    accepted_commands: 0,
-                    rejected_commands: BTreeMap::new(),
-                    last_rejection: None,
-                    failure: flume.failure().cloned(),
-                },
-            };
-            self.recorder.write(Topic::Status, flume.time(), &st)?;
+            self.status(flume, true)?;
         }
         self.recorder.finish()
     }
