@@ -1,7 +1,7 @@
 //! The non-breaking solitary wave on a plane beach: run-up against Synolakis's (1987) law and profiles against
 //! his laboratory's.
 
-use super::measure::{reference, CaseError, G};
+use super::measure::{paddle_rest_x_m, reference, CaseError, G};
 use crate::scene::Scene;
 use crate::sph::ProbeKind;
 use std::path::Path;
@@ -41,12 +41,7 @@ pub fn beach(scene: &Scene, reference_dir: &Path) -> Result<Beach, CaseError> {
     let eps = h / d;
     let cot = 1.0 / beach.tan_beta;
     let x_shore = beach.x_toe_m + d * cot;
-    let x_paddle = scene
-        .geometry
-        .tank
-        .paddle
-        .as_ref()
-        .map_or(0.0, |p| p.x_rest_m);
+    let x_paddle = paddle_rest_x_m(scene);
     let k = (3.0 * eps / 4.0).sqrt() / d;
     let c = (G * d * (1.0 + eps)).sqrt();
     let l = (20f64.sqrt()).acosh() / k;

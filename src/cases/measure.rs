@@ -1,5 +1,5 @@
 //! What every case measures with: the reference data under `shared/reference/`, why a case could not be
-//! measured, and the probes sampled at a fixed interval.
+//! measured, the probes sampled at a fixed interval, and where the paddle rests.
 
 use crate::scene::Scene;
 use crate::sph::{Flume, SimError};
@@ -58,4 +58,14 @@ pub fn sample_with(
         at_sample(&flume);
     }
     Ok((t, cols, flume.stats().steps))
+}
+
+/// The paddle's rest abscissa (m), 0 without a paddle: where a paddle-made wave starts from.
+pub(super) fn paddle_rest_x_m(scene: &Scene) -> f64 {
+    scene
+        .geometry
+        .tank
+        .paddle
+        .as_ref()
+        .map_or(0.0, |p| p.x_rest_m)
 }

@@ -1,7 +1,7 @@
 //! The solitary wave: crest celerity, height loss and profile against Boussinesq's.
 
 use super::analysis::crest;
-use super::measure::{CaseError, G};
+use super::measure::{paddle_rest_x_m, CaseError, G};
 use crate::scene::Scene;
 use crate::sph::ProbeKind;
 
@@ -49,12 +49,7 @@ pub fn solitary(scene: &Scene, profile_time_s: f64) -> Result<Solitary, CaseErro
             "three surface-elevation gauges are needed".into(),
         ));
     }
-    let x_paddle = scene
-        .geometry
-        .tank
-        .paddle
-        .as_ref()
-        .map_or(0.0, |p| p.x_rest_m);
+    let x_paddle = paddle_rest_x_m(scene);
     let gauges: Vec<f64> = scene.probes[..3]
         .iter()
         .map(|p| p.location().0.unwrap_or(0.0))
