@@ -2,14 +2,13 @@
 
 pub mod error;
 pub mod flume;
-mod gather;
 pub mod kernel;
 pub mod methods;
 pub mod nnps;
 pub mod paddle;
+pub mod pair;
 pub mod params;
 pub mod particles;
-pub mod physics;
 pub mod probes;
 pub mod rng;
 

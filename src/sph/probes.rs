@@ -197,7 +197,7 @@ impl Flume {
         let m = self.params().particle_mass();
         // The pair loop's view of the current state (made here: observations are rare next to steps).
         let mut st = Vec::new();
-        crate::sph::physics::pack(ps, &mut st);
+        crate::sph::pair::pack(ps, &mut st);
         let (mut fx, mut fy) = (0.0, 0.0);
         for b in (0..nb).filter(|&b| ps.boundary_wall[b] == wall) {
             for &a in self.neighbours().row(b) {

@@ -2,7 +2,7 @@
 
 use super::{for_each_fluid, free_surface, Flume};
 use crate::sph::methods::ParticleShifting;
-use crate::sph::physics::{pack, renormalised};
+use crate::sph::pair::{pack, renormalised};
 use rayon::prelude::*;
 
 /// Below this smaller eigenvalue of the renormalisation matrix a particle is on the free surface (Marrone et al.

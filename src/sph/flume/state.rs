@@ -7,7 +7,7 @@
 use super::Flume;
 use crate::sph::nnps::Points;
 use crate::sph::paddle::{CommandDrive, CommandLimits, Knot};
-use crate::sph::physics::RateStats;
+use crate::sph::pair::RateStats;
 use crate::sph::{FlumeStats, SimError};
 use serde::{Deserialize, Serialize};
 

@@ -9,7 +9,7 @@
 //! do not depend on which path ran. `std::arch` is used because no kept crate offers this transpose on stable
 //! Rust (`std::simd` is unstable).
 
-use super::physics::{PairState, LANES};
+use super::{PairState, LANES};
 
 /// Lane arrays of one chunk: x, y, vx, vy, ρ, p/ρ², 1/ρ, fluid flag, repulsive flag, ∇ρ x, ∇ρ y.
 pub type Lanes = [[f64; LANES]; 11];

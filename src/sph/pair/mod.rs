@@ -2,7 +2,7 @@
 //! repulsion). Gather form: each particle sums over its own neighbour row, in row order, so results do not
 //! depend on the thread count.
 
-use super::gather;
+mod gather;
 use super::kernel::{Kernel, KernelKind};
 use super::methods::{BoundaryMethod, DensityDiffusion};
 use super::nnps::NeighbourList;

@@ -8,7 +8,7 @@ use super::paddle::{
 };
 use super::params::{eos, Geometry, Params};
 use super::particles::{ParticleKind, Particles};
-use super::physics::{pack, PairModel, PairState, RateStats, Rates};
+use super::pair::{pack, PairModel, PairState, RateStats, Rates};
 use rayon::prelude::*;
 use std::sync::Arc;
 
