@@ -1,0 +1,67 @@
+//! The flume's tests, by the stage they exercise, and the scenes and comparisons they share.
+
+use super::Flume;
+use crate::scene::Scene;
+use std::path::Path;
+
+mod boundary;
+mod check;
+mod integrate;
+mod neighbours;
+mod state;
+mod step;
+
+/// A 1 m × 0.3 m tank at dx = 0.01 m with water `depth` deep from `x0` to the end, plus `extra` TOML.
+pub(super) fn tank_scene(x0: f64, depth: f64, extra: &str) -> Scene {
+    let text = format!(
+        "[run]\nend_time_s = 0.3\n[sph]\ndx_m = 0.01\n[tank]\nlength_m = 1.0\nheight_m = 0.3\n\
+         [[fluid]]\nx_m = {x0}\nwidth_m = {}\nheight_m = {depth}\n{extra}",
+        1.0 - x0
+    );
+    Scene::from_text(Path::new("tank.toml"), &text, &[]).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn small_dam_break(extra: &[&str]) -> Flume {
+    let text = r#"
+        [run]
+        end_time_s = 0.1
+        [sph]
+        dx_m = 0.01
+        [tank]
+        length_m = 0.4
+        height_m = 0.3
+        [[fluid]]
+        width_m = 0.1
+        height_m = 0.2
+    "#;
+    let sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+    let s = Scene::from_text(Path::new("t.toml"), text, &sets).unwrap();
+    Flume::new(s.params, s.geometry)
+}
+
+pub(super) fn fluid_index_of_id(f: &Flume, id: u32) -> usize {
+    (f.ps.n_boundary..f.ps.len())
+        .find(|&i| f.ps.id[i] == id)
+        .unwrap()
+}
+
+fn same_bits(a: &Flume, b: &Flume) {
+    assert_eq!(a.time().to_bits(), b.time().to_bits());
+    for (name, u, v) in [
+        ("x", &a.ps.x, &b.ps.x),
+        ("y", &a.ps.y, &b.ps.y),
+        ("vx", &a.ps.vx, &b.ps.vx),
+        ("vy", &a.ps.vy, &b.ps.vy),
+        ("rho", &a.ps.rho, &b.ps.rho),
+        ("p", &a.ps.p, &b.ps.p),
+    ] {
+        assert!(
+            u.iter()
+                .zip(v.iter())
+                .all(|(p, q)| p.to_bits() == q.to_bits()),
+            "{name} differs"
+        );
+    }
+    assert_eq!(a.ps.id, b.ps.id);
+    assert_eq!(a.stats(), b.stats());
+}
