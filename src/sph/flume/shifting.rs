@@ -1,6 +1,7 @@
 //! Particle shifting ([`ParticleShifting::Lind2012`]): a stage of its own, after the positions are updated.
 
-use super::{for_each_fluid, free_surface, Flume};
+use super::integrate::{for_each_fluid, free_surface};
+use super::Flume;
 use crate::sph::methods::ParticleShifting;
 use crate::sph::pair::{pack, renormalised};
 use rayon::prelude::*;

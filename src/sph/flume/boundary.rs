@@ -1,0 +1,149 @@
+//! The boundary: the paddle's particles moved by their drive, the walls' pressure (mirror particles copy
+//! their parents; Adami et al.'s walls extrapolate from the fluid), and the sponge's damping.
+
+use super::Flume;
+use crate::sph::paddle::{PaddleDrive, PaddleState};
+use crate::sph::params::eos;
+use crate::sph::particles::ParticleKind;
+use rayon::prelude::*;
+
+impl Flume {
+    /// Note the paddle's particles, their rest abscissae and how far each moves per metre of X.
+    pub(super) fn index_paddle(&mut self) {
+        for i in 0..self.ps.n_boundary {
+            if self.ps.boundary_kind[i] == ParticleKind::Paddle {
+                self.paddle_idx.push(i as u32);
+                self.paddle_rest_x.push(self.ps.x[i]);
+                let flap = self.geometry.tank.paddle.as_ref().is_some_and(|p| p.flap);
+                let d = self.geometry.still_level_m();
+                self.paddle_scale.push(if flap && d > 0.0 {
+                    self.ps.y[i].max(0.0) / d
+                } else {
+                    1.0
+                });
+            }
+        }
+    }
+
+    /// The paddle's state at `t_s`: the commands' path when commands drive it, else the prescribed drive's.
+    pub(super) fn drive_at(&self, t_s: f64) -> PaddleState {
+        match &self.commands {
+            Some(c) => c.at(t_s),
+            None => self.drive.at(t_s),
+        }
+    }
+
+    /// Put the paddle particles where the drive says at `t_s`.
+    pub(super) fn move_paddle(&mut self, t_s: f64) {
+        if self.paddle_idx.is_empty() {
+            return;
+        }
+        let PaddleState { x_m, u_m_s } = self.drive_at(t_s);
+        // The drive gives position and velocity only (it is C¹, not C²): the acceleration by a backward
+        // difference, which reads no later than `t_s`, where an external command's path is already fixed.
+        const EPS_S: f64 = 1e-6;
+        let t0 = (t_s - EPS_S).max(0.0);
+        let a_m_s2 = if t_s > t0 {
+            (u_m_s - self.drive_at(t0).u_m_s) / (t_s - t0)
+        } else {
+            0.0
+        };
+        let mut fastest = 0.0f64;
+        for (k, &i) in self.paddle_idx.iter().enumerate() {
+            let c = self.paddle_scale[k];
+            self.ps.x[i as usize] = self.paddle_rest_x[k] + c * x_m;
+            self.ps.vx[i as usize] = c * u_m_s;
+            self.ps.vy[i as usize] = 0.0;
+            self.wall_ax[i as usize] = c * a_m_s2;
+            fastest = fastest.max(c);
+        }
+        self.paddle_speed = self.paddle_speed.max(fastest * u_m_s.abs());
+    }
+
+    pub(super) fn update_pressure(&mut self) {
+        let (rho0, b, gamma) = (
+            self.params.rho0_kg_m3,
+            self.params.tait_b(),
+            self.params.gamma,
+        );
+        let ps = &mut self.ps;
+        let (ne, nb) = (ps.n_evolving, ps.n_boundary);
+        ps.p[..ne]
+            .par_iter_mut()
+            .zip(&ps.rho[..ne])
+            .with_min_len(1024)
+            .for_each(|(p, &r)| *p = eos(r, rho0, b, gamma));
+        ps.p[nb..]
+            .par_iter_mut()
+            .zip(&ps.rho[nb..])
+            .with_min_len(1024)
+            .for_each(|(p, &r)| *p = eos(r, rho0, b, gamma));
+        if self.params.boundary.boundary_continuity() {
+            for i in ne..nb {
+                let j = ps.mirror_parent[i] as usize;
+                ps.p[i] = ps.p[j];
+                ps.rho[i] = ps.rho[j];
+            }
+            return;
+        }
+        // Adami et al. (2012), eq. 27: p_w = Σ_f (p_f + ρ_f (g − a_w)·(r_w − r_f)) W_wf / Σ_f W_wf, a_w the
+        // wall's acceleration (the paddle's; 0 elsewhere).
+        let kernel = *self.model.kernel();
+        let [gx, gy] = self.params.gravity_m_s2;
+        let wall_ax = &self.wall_ax;
+        let nl = &self.nl;
+        let (x, y, rho_f, p_f) = (&ps.x, &ps.y, &ps.rho, &ps.p);
+        let mut wall_p = std::mem::take(&mut self.scratch_f);
+        wall_p.resize(ne, 0.0);
+        wall_p
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(w, pw)| {
+                let (mut num, mut den) = (0.0, 0.0);
+                for &f in nl.row(w) {
+                    let f = f as usize;
+                    if f < nb {
+                        continue;
+                    }
+                    let (dx, dy) = (x[w] - x[f], y[w] - y[f]);
+                    let wgt = kernel.w((dx * dx + dy * dy).sqrt());
+                    num += wgt * (p_f[f] + rho_f[f] * ((gx - wall_ax[w]) * dx + gy * dy));
+                    den += wgt;
+                }
+                *pw = if den > 0.0 { (num / den).max(0.0) } else { 0.0 };
+            });
+        ps.p[..ne].copy_from_slice(&wall_p);
+        self.scratch_f = wall_p;
+        for i in ne..nb {
+            let j = ps.mirror_parent[i] as usize;
+            let ax = gx - self.wall_ax[j];
+            ps.p[i] =
+                (ps.p[j] + rho0 * (ax * (ps.x[i] - ps.x[j]) + gy * (ps.y[i] - ps.y[j]))).max(0.0);
+        }
+        for i in 0..nb {
+            ps.rho[i] = self.params.density_at(ps.p[i]);
+        }
+    }
+
+    /// The sponge layer's velocity damping (see [`crate::sph::params::Sponge`]).
+    pub(super) fn damp(&mut self, dt: f64) {
+        let Some(sp) = self.geometry.sponge else {
+            return;
+        };
+        let nb = self.ps.n_boundary;
+        let ps = &mut self.ps;
+        ps.vx[nb..]
+            .par_iter_mut()
+            .zip(&mut ps.vy[nb..])
+            .zip(&ps.x[nb..])
+            .with_min_len(4096)
+            .for_each(|((vx, vy), &x)| {
+                if x > sp.x_start_m {
+                    let f = sp.factor(x, dt);
+                    *vx *= f;
+                    *vy *= f;
+                }
+            });
+    }
+}

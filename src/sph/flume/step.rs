@@ -1,0 +1,165 @@
+//! The step: its stages in order, each timed through the caller's observer, and the time step.
+
+use super::{Flume, StageObserver};
+use crate::sph::error::{FailureKind, SimError, Stage};
+use crate::sph::methods::{Integrator, TimeStepControl};
+use crate::sph::pair::RateStats;
+
+impl Flume {
+    pub(super) fn step_stages(
+        &mut self,
+        t_limit_s: f64,
+        obs: &mut impl StageObserver,
+    ) -> Result<f64, SimError> {
+        let (dt, t_new, stats) = match self.params.integrator {
+            Integrator::Symplectic => self.symplectic_stages(t_limit_s, obs)?,
+            Integrator::Leapfrog => self.leapfrog_stages(t_limit_s, obs)?,
+        };
+        if self.geometry.sponge.is_some() {
+            timed(obs, Stage::Sponge, || self.damp(dt));
+        }
+        // 6. Pressure of the new state, so that what probes read is consistent.
+        timed(obs, Stage::Pressure, || self.update_pressure());
+        self.time_s = t_new;
+        self.stats.steps += 1;
+        self.stats.held_particle_steps += stats.held as u64;
+        self.stats.last_dt_s = dt;
+        self.stats.min_dt_s = self.stats.min_dt_s.min(dt);
+        self.stats.max_dt_s = self.stats.max_dt_s.max(dt);
+        // 7. Blow-up checks.
+        timed(obs, Stage::Check, || self.check())?;
+        Ok(dt)
+    }
+
+    /// Stages 2–5 of [`Integrator::Symplectic`]; returns the step, the new time and the rates' extremes.
+    fn symplectic_stages(
+        &mut self,
+        t_limit_s: f64,
+        obs: &mut impl StageObserver,
+    ) -> Result<(f64, f64, RateStats), SimError> {
+        // 1. Neighbour list, rebuilt (with the fluid re-sorted by cell) only when the skin may be used up.
+        timed(obs, Stage::Neighbours, || {
+            self.rebuild_if(self.needs_rebuild())
+        });
+        // 2. Rates at the start of the step (pressure is current: stage 6 of the last step), and the step size.
+        let stats = timed(obs, Stage::Forces, || self.rates());
+        let (dt, lands) = self.choose_dt(stats, t_limit_s)?;
+        // 3. Predictor: half a step.
+        let t_new = if lands { t_limit_s } else { self.time_s + dt };
+        timed(obs, Stage::Predict, || {
+            self.predict(dt);
+            self.move_paddle(self.time_s + 0.5 * dt);
+        });
+        // 4. Pressure and rates at the half step.
+        timed(obs, Stage::Pressure, || self.update_pressure());
+        timed(obs, Stage::ForcesHalf, || self.rates());
+        // 5. Corrector: the full step.
+        timed(obs, Stage::Correct, || {
+            self.correct(dt);
+            self.move_paddle(t_new);
+        });
+        // 5b. Particle shifting, when the scene asks for it.
+        if self.shift_cap() > 0.0 {
+            timed(obs, Stage::Shift, || self.shift(dt));
+        }
+        Ok((dt, t_new, stats))
+    }
+
+    /// Stages 2–5 of [`Integrator::Leapfrog`]; returns the step, the new time and the extremes of the rates that
+    /// set the step.
+    fn leapfrog_stages(
+        &mut self,
+        t_limit_s: f64,
+        obs: &mut impl StageObserver,
+    ) -> Result<(f64, f64, RateStats), SimError> {
+        // 1. Rates at the start of the step: the last step's end evaluation, or computed now (the first step, or
+        //    after a change of drive) on a list checked as the symplectic scheme checks it; and the step size.
+        let stats = match self.carried {
+            Some(s) => s,
+            None => {
+                timed(obs, Stage::Neighbours, || {
+                    self.rebuild_if(self.needs_rebuild())
+                });
+                timed(obs, Stage::Forces, || self.rates())
+            }
+        };
+        let (dt, lands) = self.choose_dt(stats, t_limit_s)?;
+        let t_new = if lands { t_limit_s } else { self.time_s + dt };
+        // 2. Neighbour list, rebuilt when the step's end positions, known exactly now (to within the shift), may
+        //    have used up the skin.
+        timed(obs, Stage::Neighbours, || {
+            self.rebuild_if(self.end_reach(dt, t_new) + 2.0 * self.shift_cap() >= self.skin())
+        });
+        // 3. Kick and drift: positions to the end of the step, velocity and density predicted there; then
+        //    particle shifting, when the scene asks for it, so that the end evaluation sees where they are.
+        timed(obs, Stage::Predict, || {
+            self.leapfrog_predict(dt);
+            self.move_paddle(t_new);
+        });
+        if self.shift_cap() > 0.0 {
+            timed(obs, Stage::Shift, || self.shift(dt));
+        }
+        // 4. Pressure and rates at the end of the step, from the predicted state.
+        timed(obs, Stage::Pressure, || self.update_pressure());
+        self.rates_prev.resize(self.ps.len());
+        std::mem::swap(&mut self.rates, &mut self.rates_prev);
+        let end = timed(obs, Stage::Forces, || self.rates());
+        // 5. Second kick: half the change of the rates over the step.
+        timed(obs, Stage::Correct, || self.leapfrog_correct(dt));
+        self.carried = Some(end);
+        Ok((dt, t_new, stats))
+    }
+
+    /// The step: the stability limit, shortened to land on `t_limit_s` without leaving a sliver.
+    fn choose_dt(&self, stats: RateStats, t_limit_s: f64) -> Result<(f64, bool), SimError> {
+        let p = &self.params;
+        let h = p.h_m;
+        let dt_stable = match p.time_step {
+            TimeStepControl::Fixed { dt_s } => dt_s,
+            TimeStepControl::Adaptive { cfl } => {
+                let acc = stats.max_accel_sq.0.max(0.0).sqrt().sqrt(); // |a|^(1/2)
+                let dt_f = if acc > 0.0 {
+                    (h.sqrt()) / acc
+                } else {
+                    f64::INFINITY
+                };
+                let dt_cv = h / (p.c0_m_s + stats.max_visc.0.max(0.0));
+                let mut dt = cfl * dt_f.min(dt_cv);
+                if p.kinematic_viscosity_m2_s > 0.0 {
+                    dt = dt.min(0.125 * h * h / p.kinematic_viscosity_m2_s);
+                }
+                if dt.is_nan() || dt < p.dt_min_s {
+                    let worst = if dt_f < dt_cv {
+                        stats.max_accel_sq.1
+                    } else {
+                        stats.max_visc.1
+                    };
+                    return Err(self.error(
+                        Stage::Forces,
+                        Some(worst),
+                        FailureKind::TimeStepCollapse {
+                            dt_s: dt,
+                            dt_min_s: p.dt_min_s,
+                        },
+                    ));
+                }
+                dt
+            }
+        };
+        let remaining = t_limit_s - self.time_s;
+        Ok(if remaining <= dt_stable {
+            (remaining, true)
+        } else if remaining < 2.0 * dt_stable {
+            (0.5 * remaining, false)
+        } else {
+            (dt_stable, false)
+        })
+    }
+}
+
+fn timed<R>(obs: &mut impl StageObserver, stage: Stage, f: impl FnOnce() -> R) -> R {
+    obs.begin(stage);
+    let r = f();
+    obs.end(stage);
+    r
+}
