@@ -84,7 +84,7 @@ impl Flume {
         }
     }
 
-    /// Leapfrog stage 3: x += dt v + dt²/2 a, and the predicted v* = v + dt a, ρ* = ρ + dt dρ/dt that the end
+    /// Leapfrog stage L3: x += dt v + dt²/2 a, and the predicted v* = v + dt a, ρ* = ρ + dt dρ/dt that the end
     /// evaluation reads (Price et al. 2018: v* is the half-step kick's velocity kicked on by the same rate).
     pub(super) fn leapfrog_predict(&mut self, dt: f64) {
         let ps = &mut self.ps;
@@ -106,7 +106,7 @@ impl Flume {
         }
     }
 
-    /// Leapfrog stage 5: v = v* + dt/2 (a_end − a_start), ρ likewise: the trapezoidal rule over the step.
+    /// Leapfrog stage L6: v = v* + dt/2 (a_end − a_start), ρ likewise: the trapezoidal rule over the step.
     pub(super) fn leapfrog_correct(&mut self, dt: f64) {
         let ps = &mut self.ps;
         let ne = ps.n_evolving;

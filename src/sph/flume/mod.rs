@@ -272,7 +272,8 @@ impl Flume {
         Ok(())
     }
 
-    /// One step that does not pass `t_limit_s`; returns the step taken (s). The numbered stages of the step:
+    /// One step that does not pass `t_limit_s`; returns the step taken (s). Its numbered stages are listed in
+    /// `flume/step.rs`.
     pub fn step_observed(
         &mut self,
         t_limit_s: f64,

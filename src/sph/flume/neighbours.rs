@@ -8,7 +8,7 @@ use rayon::prelude::*;
 impl Flume {
     /// Leapfrog: twice the largest distance from its reference position that a particle will have at the end
     /// of a step of `dt` (to `t_new_s`), the most two particles can have closed in since the list was built. The
-    /// fluid lands at x + dt v + dt²/2 a (stage 3), the paddle where its drive says; NaN poisons it.
+    /// fluid lands at x + dt v + dt²/2 a (leapfrog stage L3), the paddle where its drive says; NaN poisons it.
     pub(super) fn end_reach(&self, dt: f64, t_new_s: f64) -> f64 {
         let (ps, r) = (&self.ps, &self.rates);
         let paddle_x = self.drive_at(t_new_s).x_m;

@@ -1,4 +1,11 @@
-//! The step: its stages in order, each timed through the caller's observer, and the time step.
+//! The step, a numbered list of stage calls, each timed through the caller's observer ([`Stage`] names them):
+//!
+//! 1. the integrator's stages, which bring the particles to the step's end and choose the step's size:
+//!    S1–S6 for [`Integrator::Symplectic`], L1–L6 for [`Integrator::Leapfrog`] (numbered in their functions);
+//! 2. the sponge's damping, in scenes with a sponge;
+//! 3. the pressure of the new state, so that what probes read, and the next step's first force pass, see it;
+//! 4. the clock and the counters;
+//! 5. the blow-up checks.
 
 use super::{Flume, StageObserver};
 use crate::sph::error::{FailureKind, SimError, Stage};
@@ -6,74 +13,78 @@ use crate::sph::methods::{Integrator, TimeStepControl};
 use crate::sph::pair::RateStats;
 
 impl Flume {
+    /// Stages 1–5 of one step that does not pass `t_limit_s`; returns the step taken (s).
     pub(super) fn step_stages(
         &mut self,
         t_limit_s: f64,
         obs: &mut impl StageObserver,
     ) -> Result<f64, SimError> {
+        // 1. The integrator's stages.
         let (dt, t_new, stats) = match self.params.integrator {
             Integrator::Symplectic => self.symplectic_stages(t_limit_s, obs)?,
             Integrator::Leapfrog => self.leapfrog_stages(t_limit_s, obs)?,
         };
+        // 2. The sponge.
         if self.geometry.sponge.is_some() {
             timed(obs, Stage::Sponge, || self.damp(dt));
         }
-        // 6. Pressure of the new state, so that what probes read is consistent.
+        // 3. Pressure of the new state.
         timed(obs, Stage::Pressure, || self.update_pressure());
+        // 4. Clock and counters.
         self.time_s = t_new;
         self.stats.steps += 1;
         self.stats.held_particle_steps += stats.held as u64;
         self.stats.last_dt_s = dt;
         self.stats.min_dt_s = self.stats.min_dt_s.min(dt);
         self.stats.max_dt_s = self.stats.max_dt_s.max(dt);
-        // 7. Blow-up checks.
+        // 5. Blow-up checks.
         timed(obs, Stage::Check, || self.check())?;
         Ok(dt)
     }
 
-    /// Stages 2–5 of [`Integrator::Symplectic`]; returns the step, the new time and the rates' extremes.
+    /// Stage 1 for [`Integrator::Symplectic`], S1–S6; returns the step, the new time and the rates' extremes.
     fn symplectic_stages(
         &mut self,
         t_limit_s: f64,
         obs: &mut impl StageObserver,
     ) -> Result<(f64, f64, RateStats), SimError> {
-        // 1. Neighbour list, rebuilt (with the fluid re-sorted by cell) only when the skin may be used up.
+        // S1. Neighbour list, rebuilt (with the fluid re-sorted by cell) only when the skin may be used up.
         timed(obs, Stage::Neighbours, || {
             self.rebuild_if(self.needs_rebuild())
         });
-        // 2. Rates at the start of the step (pressure is current: stage 6 of the last step), and the step size.
+        // S2. Rates at the start of the step (pressure is current: stage 3 of the last step), and the step size.
         let stats = timed(obs, Stage::Forces, || self.rates());
         let (dt, lands) = self.choose_dt(stats, t_limit_s)?;
-        // 3. Predictor: half a step.
+        // S3. Predictor: half a step.
         let t_new = if lands { t_limit_s } else { self.time_s + dt };
         timed(obs, Stage::Predict, || {
             self.predict(dt);
             self.move_paddle(self.time_s + 0.5 * dt);
         });
-        // 4. Pressure and rates at the half step.
+        // S4. Pressure and rates at the half step.
         timed(obs, Stage::Pressure, || self.update_pressure());
         timed(obs, Stage::ForcesHalf, || self.rates());
-        // 5. Corrector: the full step.
+        // S5. Corrector: the full step.
         timed(obs, Stage::Correct, || {
             self.correct(dt);
             self.move_paddle(t_new);
         });
-        // 5b. Particle shifting, when the scene asks for it.
+        // S6. Particle shifting, when the scene asks for it.
         if self.shift_cap() > 0.0 {
             timed(obs, Stage::Shift, || self.shift(dt));
         }
         Ok((dt, t_new, stats))
     }
 
-    /// Stages 2–5 of [`Integrator::Leapfrog`]; returns the step, the new time and the extremes of the rates that
-    /// set the step.
+    /// Stage 1 for [`Integrator::Leapfrog`], L1–L6; returns the step, the new time and the extremes of the rates
+    /// that set the step.
     fn leapfrog_stages(
         &mut self,
         t_limit_s: f64,
         obs: &mut impl StageObserver,
     ) -> Result<(f64, f64, RateStats), SimError> {
-        // 1. Rates at the start of the step: the last step's end evaluation, or computed now (the first step, or
-        //    after a change of drive) on a list checked as the symplectic scheme checks it; and the step size.
+        // L1. Rates at the start of the step: the last step's end evaluation, or computed now (the first step, or
+        //     after a change of drive) on a list checked as the symplectic scheme checks it; and the step size.
         let stats = match self.carried {
             Some(s) => s,
             None => {
@@ -85,26 +96,26 @@ impl Flume {
         };
         let (dt, lands) = self.choose_dt(stats, t_limit_s)?;
         let t_new = if lands { t_limit_s } else { self.time_s + dt };
-        // 2. Neighbour list, rebuilt when the step's end positions, known exactly now (to within the shift), may
-        //    have used up the skin.
+        // L2. Neighbour list, rebuilt when the step's end positions, known exactly now (to within the shift), may
+        //     have used up the skin.
         timed(obs, Stage::Neighbours, || {
             self.rebuild_if(self.end_reach(dt, t_new) + 2.0 * self.shift_cap() >= self.skin())
         });
-        // 3. Kick and drift: positions to the end of the step, velocity and density predicted there; then
-        //    particle shifting, when the scene asks for it, so that the end evaluation sees where they are.
+        // L3. Kick and drift: positions to the end of the step, velocity and density predicted there.
         timed(obs, Stage::Predict, || {
             self.leapfrog_predict(dt);
             self.move_paddle(t_new);
         });
+        // L4. Particle shifting, when the scene asks for it, so that the end evaluation sees where they are.
         if self.shift_cap() > 0.0 {
             timed(obs, Stage::Shift, || self.shift(dt));
         }
-        // 4. Pressure and rates at the end of the step, from the predicted state.
+        // L5. Pressure and rates at the end of the step, from the predicted state.
         timed(obs, Stage::Pressure, || self.update_pressure());
         self.rates_prev.resize(self.ps.len());
         std::mem::swap(&mut self.rates, &mut self.rates_prev);
         let end = timed(obs, Stage::Forces, || self.rates());
-        // 5. Second kick: half the change of the rates over the step.
+        // L6. Second kick: half the change of the rates over the step.
         timed(obs, Stage::Correct, || self.leapfrog_correct(dt));
         self.carried = Some(end);
         Ok((dt, t_new, stats))
