@@ -1,5 +1,6 @@
 //! The physics core: pure, deterministic, no I/O, no clocks. The caller owns time.
 
+pub mod eos;
 pub mod error;
 pub mod flume;
 pub mod kernel;
@@ -11,6 +12,7 @@ pub mod params;
 pub mod particles;
 pub mod probes;
 pub mod rng;
+pub mod sponge;
 
 pub use error::{FailureKind, SimError, Stage};
 pub use flume::{fnv1a, Flume, FlumeStats, StageObserver, StateError};

@@ -2,8 +2,11 @@
 
 use super::kernel::KernelKind;
 use super::methods::*;
+// Defined with the damping it applies in `sponge.rs`; named here too, beside the geometry that holds it.
+pub use super::sponge::Sponge;
 
-/// Numerical and physical parameters, SI units, already validated and with every default resolved.
+/// Numerical and physical parameters, SI units, already validated and with every default resolved. The equation
+/// of state that `rho0_kg_m3`, `c0_m_s` and `gamma` define is in [`super::eos`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Params {
     /// Initial particle spacing dx (m).
@@ -42,36 +45,10 @@ pub struct Params {
 }
 
 impl Params {
-    /// Tait coefficient B = ρ0 c0² / γ (Pa).
-    pub fn tait_b(&self) -> f64 {
-        self.rho0_kg_m3 * self.c0_m_s * self.c0_m_s / self.gamma
-    }
     /// Mass of every particle, ρ0 dx² (kg per metre of width).
     pub fn particle_mass(&self) -> f64 {
         self.rho0_kg_m3 * self.dx_m * self.dx_m
     }
-    /// Tait equation of state p(ρ) (Pa).
-    #[inline(always)]
-    pub fn pressure(&self, rho: f64) -> f64 {
-        eos(rho, self.rho0_kg_m3, self.tait_b(), self.gamma)
-    }
-    /// Inverse of the equation of state, ρ(p).
-    pub fn density_at(&self, p: f64) -> f64 {
-        self.rho0_kg_m3 * (1.0 + p / self.tait_b()).max(0.0).powf(1.0 / self.gamma)
-    }
-}
-
-/// Tait: `p = B ((ρ/ρ0)^γ − 1)`; γ = 7 takes the fast integer power.
-#[inline(always)]
-pub fn eos(rho: f64, rho0: f64, b: f64, gamma: f64) -> f64 {
-    let r = rho / rho0;
-    let rg = if gamma == 7.0 {
-        let r2 = r * r;
-        r2 * r2 * r2 * r
-    } else {
-        r.powf(gamma)
-    };
-    b * (rg - 1.0)
 }
 
 /// A rectangular tank: back (left) wall at x = 0, bed at y = 0, right wall at x = `length_m`; open top.
@@ -131,26 +108,6 @@ pub struct Geometry {
     pub fluid: Vec<FluidBlock>,
     /// A wave-absorbing zone, if any.
     pub sponge: Option<Sponge>,
-}
-
-/// A sponge layer: after each step, fluid velocities with `x > x_start_m` are multiplied by
-/// `exp(−σ_max ξ² dt)`, `ξ = min(1, (x − x_start_m)/(x_end_m − x_start_m))`: a quadratic ramp in damping rate,
-/// so the wave meets no sudden change (after Israeli & Orszag 1981's absorbing layers).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sponge {
-    pub x_start_m: f64,
-    pub x_end_m: f64,
-    /// σ_max (1/s).
-    pub strength_per_s: f64,
-}
-
-impl Sponge {
-    /// The velocity factor over a step `dt_s` at abscissa `x_m`.
-    #[inline]
-    pub fn factor(&self, x_m: f64, dt_s: f64) -> f64 {
-        let xi = ((x_m - self.x_start_m) / (self.x_end_m - self.x_start_m)).clamp(0.0, 1.0);
-        (-self.strength_per_s * xi * xi * dt_s).exp()
-    }
 }
 
 impl Geometry {

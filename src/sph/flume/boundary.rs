@@ -1,9 +1,9 @@
 //! The boundary: the paddle's particles moved by their drive, the walls' pressure (mirror particles copy
-//! their parents; Adami et al.'s walls extrapolate from the fluid), and the sponge's damping.
+//! their parents; Adami et al.'s walls extrapolate from the fluid).
 
 use super::Flume;
+use crate::sph::eos::tait_pressure;
 use crate::sph::paddle::{PaddleDrive, PaddleState};
-use crate::sph::params::eos;
 use crate::sph::particles::ParticleKind;
 use rayon::prelude::*;
 
@@ -72,12 +72,12 @@ impl Flume {
             .par_iter_mut()
             .zip(&ps.rho[..ne])
             .with_min_len(1024)
-            .for_each(|(p, &r)| *p = eos(r, rho0, b, gamma));
+            .for_each(|(p, &r)| *p = tait_pressure(r, rho0, b, gamma));
         ps.p[nb..]
             .par_iter_mut()
             .zip(&ps.rho[nb..])
             .with_min_len(1024)
-            .for_each(|(p, &r)| *p = eos(r, rho0, b, gamma));
+            .for_each(|(p, &r)| *p = tait_pressure(r, rho0, b, gamma));
         if self.params.boundary.boundary_continuity() {
             for i in ne..nb {
                 let j = ps.mirror_parent[i] as usize;
@@ -124,26 +124,5 @@ impl Flume {
         for i in 0..nb {
             ps.rho[i] = self.params.density_at(ps.p[i]);
         }
-    }
-
-    /// The sponge layer's velocity damping (see [`crate::sph::params::Sponge`]).
-    pub(super) fn damp(&mut self, dt: f64) {
-        let Some(sp) = self.geometry.sponge else {
-            return;
-        };
-        let nb = self.ps.n_boundary;
-        let ps = &mut self.ps;
-        ps.vx[nb..]
-            .par_iter_mut()
-            .zip(&mut ps.vy[nb..])
-            .zip(&ps.x[nb..])
-            .with_min_len(4096)
-            .for_each(|((vx, vy), &x)| {
-                if x > sp.x_start_m {
-                    let f = sp.factor(x, dt);
-                    *vx *= f;
-                    *vy *= f;
-                }
-            });
     }
 }

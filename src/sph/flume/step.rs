@@ -25,8 +25,8 @@ impl Flume {
             Integrator::Leapfrog => self.leapfrog_stages(t_limit_s, obs)?,
         };
         // 2. The sponge.
-        if self.geometry.sponge.is_some() {
-            timed(obs, Stage::Sponge, || self.damp(dt));
+        if let Some(sponge) = self.geometry.sponge {
+            timed(obs, Stage::Sponge, || sponge.damp(&mut self.ps, dt));
         }
         // 3. Pressure of the new state.
         timed(obs, Stage::Pressure, || self.update_pressure());
