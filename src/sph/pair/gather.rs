@@ -9,10 +9,7 @@
 //! do not depend on which path ran. `std::arch` is used because no kept crate offers this transpose on stable
 //! Rust (`std::simd` is unstable).
 
-use super::{PairState, LANES};
-
-/// Lane arrays of one chunk: x, y, vx, vy, ρ, p/ρ², 1/ρ, fluid flag, repulsive flag, ∇ρ x, ∇ρ y.
-pub type Lanes = [[f64; LANES]; 11];
+use super::state::{field, Lanes, PairState, LANES};
 
 /// Fill `b` from the states of `chunk`'s neighbours (`state(j)`); padding lanes (beyond the chunk) hold `a` with
 /// both flags zero. `renorm`: also the density gradients (else those rows are left as they are).
@@ -49,7 +46,8 @@ pub fn gather<'s, S: Fn(usize) -> &'s PairState>(
     flags(chunk, n_boundary, n_repulsive, b);
 }
 
-/// The portable gather of the states' fields (rows 0–6, and 9–10 `renorm`), lane by lane.
+/// The portable gather of the states' fields ([`field::X`] to [`field::INV_RHO`], and the density gradient's
+/// rows with `renorm`), lane by lane.
 #[allow(clippy::needless_range_loop)] // lanes index several arrays at once
 #[inline(always)]
 fn fields<'s, S: Fn(usize) -> &'s PairState>(
@@ -64,20 +62,26 @@ fn fields<'s, S: Fn(usize) -> &'s PairState>(
             Some(&j) => state(j as usize),
             None => a,
         };
-        for (k, v) in [s.x, s.y, s.vx, s.vy, s.rho, s.p_over_rho2, s.inv_rho]
-            .into_iter()
-            .enumerate()
-        {
+        for (k, v) in [
+            (field::X, s.x),
+            (field::Y, s.y),
+            (field::VX, s.vx),
+            (field::VY, s.vy),
+            (field::RHO, s.rho),
+            (field::P_OVER_RHO2, s.p_over_rho2),
+            (field::INV_RHO, s.inv_rho),
+        ] {
             b[k][l] = v;
         }
         if renorm {
-            b[9][l] = s.grad_rho[0] as f64;
-            b[10][l] = s.grad_rho[1] as f64;
+            b[field::GRAD_RHO_X][l] = s.grad_rho[0] as f64;
+            b[field::GRAD_RHO_Y][l] = s.grad_rho[1] as f64;
         }
     }
 }
 
-/// Rows 7 and 8: 1 for a fluid neighbour and for one of the repulsive wall particles, 0 otherwise and on padding.
+/// The rows [`field::FLUID`] and [`field::REPULSIVE`]: 1 for a fluid neighbour and for one of the repulsive wall
+/// particles, 0 otherwise and on padding.
 #[inline(always)]
 fn flags(chunk: &[u32], n_boundary: usize, n_repulsive: usize, b: &mut Lanes) {
     let (mut fluid, mut rep) = ([0.0; LANES], [0.0; LANES]);
@@ -86,13 +90,13 @@ fn flags(chunk: &[u32], n_boundary: usize, n_repulsive: usize, b: &mut Lanes) {
         fluid[l] = (j >= n_boundary) as u8 as f64;
         rep[l] = (j < n_repulsive) as u8 as f64;
     }
-    b[7] = fluid;
-    b[8] = rep;
+    b[field::FLUID] = fluid;
+    b[field::REPULSIVE] = rep;
 }
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Lanes, PairState, LANES};
+    use super::{field, Lanes, PairState, LANES};
     use std::arch::x86_64::*;
 
     /// Transpose four cache lines at a time into the lane arrays.
@@ -107,7 +111,15 @@ mod avx2 {
             let hi = |k: usize| _mm256_load_pd((s[q + k] as *const f64).add(4));
             let [x, y, vx, vy] = transpose4(lo(0), lo(1), lo(2), lo(3));
             let [rho, pr2, irho, grad] = transpose4(hi(0), hi(1), hi(2), hi(3));
-            for (k, v) in [x, y, vx, vy, rho, pr2, irho].into_iter().enumerate() {
+            for (k, v) in [
+                (field::X, x),
+                (field::Y, y),
+                (field::VX, vx),
+                (field::VY, vy),
+                (field::RHO, rho),
+                (field::P_OVER_RHO2, pr2),
+                (field::INV_RHO, irho),
+            ] {
                 _mm256_storeu_pd(b[k].as_mut_ptr().add(q), v);
             }
             if renorm {
@@ -118,13 +130,13 @@ mod avx2 {
                 );
                 let gx = _mm256_cvtps_pd(_mm256_castps256_ps128(g));
                 let gy = _mm256_cvtps_pd(_mm256_extractf128_ps::<1>(g));
-                _mm256_storeu_pd(b[9].as_mut_ptr().add(q), gx);
-                _mm256_storeu_pd(b[10].as_mut_ptr().add(q), gy);
+                _mm256_storeu_pd(b[field::GRAD_RHO_X].as_mut_ptr().add(q), gx);
+                _mm256_storeu_pd(b[field::GRAD_RHO_Y].as_mut_ptr().add(q), gy);
             }
         }
     }
 
-    /// Rows 7 and 8 of [`super::flags`] for a full chunk, compared as doubles (exact: indices are below 2^32).
+    /// The flag rows of [`super::flags`] for a full chunk, compared as doubles (exact: indices are below 2^32).
     ///
     /// # Safety
     /// AVX2 must be available and `chunk` must hold `LANES` indices.
@@ -143,8 +155,8 @@ mod avx2 {
             let j = _mm256_add_pd(_mm256_cvtepi32_pd(j), _mm256_set1_pd(2147483648.0));
             let fluid = _mm256_and_pd(_mm256_cmp_pd::<_CMP_GE_OQ>(j, nb), one);
             let rep = _mm256_and_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(j, nr), one);
-            _mm256_storeu_pd(b[7].as_mut_ptr().add(q), fluid);
-            _mm256_storeu_pd(b[8].as_mut_ptr().add(q), rep);
+            _mm256_storeu_pd(b[field::FLUID].as_mut_ptr().add(q), fluid);
+            _mm256_storeu_pd(b[field::REPULSIVE].as_mut_ptr().add(q), rep);
         }
     }
 
@@ -196,7 +208,10 @@ mod tests {
         for len in [LANES, 5, 1, 0] {
             let chunk: Vec<u32> = (0..len as u32).map(|k| (7 * k + 3) % 40).collect();
             for renorm in [false, true] {
-                let (mut fast, mut slow) = ([[f64::NAN; LANES]; 11], [[f64::NAN; LANES]; 11]);
+                let (mut fast, mut slow): (Lanes, Lanes) = (
+                    [[f64::NAN; LANES]; field::COUNT],
+                    [[f64::NAN; LANES]; field::COUNT],
+                );
                 gather(
                     &a,
                     &chunk,
@@ -208,7 +223,11 @@ mod tests {
                 );
                 fields(&a, &chunk, &state, renorm, &mut slow);
                 flags(&chunk, n_boundary, n_repulsive, &mut slow);
-                let rows = if renorm { 11 } else { 9 };
+                let rows = if renorm {
+                    field::COUNT
+                } else {
+                    field::GRAD_RHO_X
+                };
                 for k in 0..rows {
                     for l in 0..LANES {
                         assert_eq!(
@@ -220,8 +239,9 @@ mod tests {
                 }
                 // The flags themselves: lane 0 of a full chunk is index 3 (a repulsive wall particle).
                 if len == LANES {
-                    assert_eq!((slow[7][0], slow[8][0]), (0.0, 1.0));
-                    assert_eq!((slow[7][2], slow[8][2]), (1.0, 0.0)); // index 17: fluid
+                    let flags = |l: usize| (slow[field::FLUID][l], slow[field::REPULSIVE][l]);
+                    assert_eq!(flags(0), (0.0, 1.0));
+                    assert_eq!(flags(2), (1.0, 0.0)); // index 17: fluid
                 }
             }
         }

@@ -1,0 +1,419 @@
+//! The per-row physics: what one particle receives from its neighbour row, `LANES` neighbours at a time, for
+//! the rates ([`PairTerms`]), Antuono's density gradient, and particle shifting ([`ShiftSums`]). The hot loop:
+//! multiversioned AVX-512 and AVX2 builds, chosen at run time.
+
+use super::gather;
+use super::model::PairModel;
+use super::state::{field, Lanes, PairState, LANES};
+use crate::sph::kernel::KernelKind;
+
+/// One pair's contribution to particle a.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PairTerms {
+    pub drho: f64,
+    pub ax: f64,
+    pub ay: f64,
+    pub visc: f64,
+}
+
+/// Sums over one fluid particle's neighbours for particle shifting.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ShiftSums {
+    /// M = Σ V_b (r_b − r_a) ⊗ ∇_a W_ab over every neighbour (xx, xy, yy): I inside the fluid, singular at its
+    /// surface (wall particles fill space).
+    pub m_all: [f64; 3],
+    /// ∇C_a = Σ_b V_b ∇_a W_ab over every neighbour (1/m).
+    pub grad_c: [f64; 2],
+    /// M over fluid neighbours only (xx, xy, yy), to renormalise `grad_fluid`.
+    pub m_fluid: [f64; 3],
+    /// Σ V_b (φ_b − φ_a) ∇_a W_ab over fluid neighbours for φ = vx, vy, ρ (the gradients before renormalising).
+    pub grad_fluid: [[f64; 2]; 3],
+}
+
+impl PairModel {
+    /// Everything fluid particle `a` receives from boundary particle `b`, gravity excluded: the pair loop's
+    /// arithmetic for a row of one. (Density diffusion acts between fluid particles only, so no density
+    /// gradient enters.)
+    pub fn fluid_pair(
+        &self,
+        a: &PairState,
+        b: &PairState,
+        b_index: usize,
+        n_boundary: usize,
+    ) -> PairTerms {
+        debug_assert!(
+            b_index < n_boundary,
+            "fluid_pair is for boundary neighbours"
+        );
+        self.fluid_row_with(a, &[b_index as u32], |_| b, n_boundary)
+    }
+
+    /// Sum of [`PairTerms`] over one neighbour row, gravity excluded.
+    #[inline(always)]
+    pub fn fluid_row(
+        &self,
+        a: &PairState,
+        row: &[u32],
+        st: &[PairState],
+        n_boundary: usize,
+    ) -> PairTerms {
+        self.fluid_row_with(a, row, |b| &st[b], n_boundary)
+    }
+
+    #[inline(always)]
+    fn fluid_row_with<'s>(
+        &self,
+        a: &PairState,
+        row: &[u32],
+        state: impl Fn(usize) -> &'s PairState,
+        n_boundary: usize,
+    ) -> PairTerms {
+        match (self.viscous, self.needs_density_gradients()) {
+            (true, true) => self.row_kernel::<true, true>(a, row, &state, n_boundary),
+            (true, false) => self.row_kernel::<true, false>(a, row, &state, n_boundary),
+            (false, true) => self.row_kernel::<false, true>(a, row, &state, n_boundary),
+            (false, false) => self.row_kernel::<false, false>(a, row, &state, n_boundary),
+        }
+    }
+
+    #[inline(always)]
+    fn row_kernel<'s, const VISCOUS: bool, const RENORM: bool>(
+        &self,
+        a: &PairState,
+        row: &[u32],
+        state: &impl Fn(usize) -> &'s PairState,
+        n_boundary: usize,
+    ) -> PairTerms {
+        let k = self.kernel;
+        match k.kind() {
+            KernelKind::CubicSpline => {
+                row_sum::<VISCOUS, RENORM, _, _>(self, a, row, state, n_boundary, &|r, ir| {
+                    k.f_cubic(r, ir)
+                })
+            }
+            KernelKind::WendlandC2 => {
+                row_sum::<VISCOUS, RENORM, _, _>(self, a, row, state, n_boundary, &|r, _| {
+                    k.f_wendland(r)
+                })
+            }
+        }
+    }
+
+    /// Density rate of an evolving boundary particle from one neighbour (fluid only).
+    #[inline(always)]
+    pub(super) fn boundary_pair(
+        &self,
+        a: &PairState,
+        b: &PairState,
+        b_index: usize,
+        n_boundary: usize,
+    ) -> f64 {
+        if b_index < n_boundary {
+            return 0.0;
+        }
+        let dx = a.x - b.x;
+        let dy = a.y - b.y;
+        let r2 = dx * dx + dy * dy;
+        if r2 >= self.support_sq || r2 == 0.0 {
+            return 0.0;
+        }
+        let f = self.kernel.f(r2.sqrt());
+        self.mass * f * ((a.vx - b.vx) * dx + (a.vy - b.vy) * dy)
+    }
+
+    /// Σ over a row of fluid neighbours of M = Σ V_b (r_b − r_a) ⊗ r_ab F = −Σ V_b F r_ab ⊗ r_ab (symmetric:
+    /// xx, xy, yy) and G = Σ V_b (ρ_b − ρ_a) F r_ab.
+    #[inline(always)]
+    pub(super) fn gradient_row(
+        &self,
+        a: &PairState,
+        row: &[u32],
+        st: &[PairState],
+        nb: usize,
+    ) -> [f64; 5] {
+        let k = self.kernel;
+        match k.kind() {
+            KernelKind::CubicSpline => {
+                gradient_sum(self, a, row, st, nb, &|r, ir| k.f_cubic(r, ir))
+            }
+            KernelKind::WendlandC2 => gradient_sum(self, a, row, st, nb, &|r, _| k.f_wendland(r)),
+        }
+    }
+
+    /// What particle shifting needs of one fluid particle's row (see [`ShiftSums`]); the fluid sums only
+    /// `with_gradients` (else zero).
+    pub fn shift_row(
+        &self,
+        a: &PairState,
+        row: &[u32],
+        st: &[PairState],
+        nb: usize,
+        with_gradients: bool,
+    ) -> ShiftSums {
+        let k = self.kernel;
+        let cubic = |r, ir| k.f_cubic(r, ir);
+        let wendland = |r, _| k.f_wendland(r);
+        let t = match (k.kind(), with_gradients) {
+            (KernelKind::CubicSpline, false) => shift_sum::<false, _>(self, a, row, st, nb, &cubic),
+            (KernelKind::CubicSpline, true) => shift_sum::<true, _>(self, a, row, st, nb, &cubic),
+            (KernelKind::WendlandC2, false) => {
+                shift_sum::<false, _>(self, a, row, st, nb, &wendland)
+            }
+            (KernelKind::WendlandC2, true) => shift_sum::<true, _>(self, a, row, st, nb, &wendland),
+        };
+        ShiftSums {
+            m_all: [t[0], t[1], t[2]],
+            grad_c: [t[3], t[4]],
+            m_fluid: [t[5], t[6], t[7]],
+            grad_fluid: [[t[8], t[9]], [t[10], t[11]], [t[12], t[13]]],
+        }
+    }
+}
+
+/// Each accumulator's lanes summed, lane 0 first: a fixed order, so the total depends only on the row.
+#[inline(always)]
+fn lane_totals<const N: usize>(acc: &[[f64; LANES]; N]) -> [f64; N] {
+    let mut t = [0.0; N];
+    for l in 0..LANES {
+        for (t, acc) in t.iter_mut().zip(acc) {
+            *t += acc[l];
+        }
+    }
+    t
+}
+
+/// The rows of [`gradient_sum`]'s lane arrays (a smaller layout than [`field`]'s, filled lane by lane).
+mod gradient_field {
+    pub const X: usize = 0;
+    pub const Y: usize = 1;
+    pub const RHO: usize = 2;
+    pub const INV_RHO: usize = 3;
+    /// 1 for a fluid neighbour, 0 for a boundary particle and on padding.
+    pub const FLUID: usize = 4;
+    pub const COUNT: usize = 5;
+}
+
+/// [`PairModel::gradient_row`], `LANES` neighbours at a time as in [`row_sum`] (same padding, same fixed order).
+#[allow(clippy::needless_range_loop)]
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+avx"))]
+fn gradient_sum<K: Fn(f64, f64) -> f64>(
+    m: &PairModel,
+    a: &PairState,
+    row: &[u32],
+    st: &[PairState],
+    n_boundary: usize,
+    kernel_f: &K,
+) -> [f64; 5] {
+    let mut acc = [[0.0f64; LANES]; 5];
+    for chunk in row.chunks(LANES) {
+        let mut b = [[0.0f64; LANES]; gradient_field::COUNT];
+        for l in 0..LANES {
+            let (s, fluid) = match chunk.get(l) {
+                Some(&j) => (&st[j as usize], (j as usize >= n_boundary) as u8 as f64),
+                None => (a, 0.0),
+            };
+            b[gradient_field::X][l] = s.x;
+            b[gradient_field::Y][l] = s.y;
+            b[gradient_field::RHO][l] = s.rho;
+            b[gradient_field::INV_RHO][l] = s.inv_rho;
+            b[gradient_field::FLUID][l] = fluid;
+        }
+        for l in 0..LANES {
+            let dx = a.x - b[gradient_field::X][l];
+            let dy = a.y - b[gradient_field::Y][l];
+            let r = (dx * dx + dy * dy).max(1e-300).sqrt();
+            let vf = b[gradient_field::FLUID][l]
+                * m.mass
+                * b[gradient_field::INV_RHO][l]
+                * kernel_f(r, 1.0 / r);
+            acc[0][l] -= vf * dx * dx;
+            acc[1][l] -= vf * dx * dy;
+            acc[2][l] -= vf * dy * dy;
+            let dr = vf * (b[gradient_field::RHO][l] - a.rho);
+            acc[3][l] += dr * dx;
+            acc[4][l] += dr * dy;
+        }
+    }
+    lane_totals(&acc)
+}
+
+/// The rows of [`shift_sum`]'s lane arrays (its own layout, filled lane by lane).
+mod shift_field {
+    pub const X: usize = 0;
+    pub const Y: usize = 1;
+    pub const VX: usize = 2;
+    pub const VY: usize = 3;
+    pub const RHO: usize = 4;
+    /// The neighbour's volume m/ρ, 0 on padding.
+    pub const VOLUME: usize = 5;
+    /// 1 for a fluid neighbour, 0 for a boundary particle and on padding.
+    pub const FLUID: usize = 6;
+    pub const COUNT: usize = 7;
+}
+
+/// [`PairModel::shift_row`], `LANES` neighbours at a time as in [`row_sum`] (same padding, same fixed order).
+/// The fluid sums (entries 5–13) only `GRADIENTS`.
+#[allow(clippy::needless_range_loop)]
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+avx"))]
+fn shift_sum<const GRADIENTS: bool, K: Fn(f64, f64) -> f64>(
+    m: &PairModel,
+    a: &PairState,
+    row: &[u32],
+    st: &[PairState],
+    n_boundary: usize,
+    kernel_f: &K,
+) -> [f64; 14] {
+    let mut acc = [[0.0f64; LANES]; 14];
+    for chunk in row.chunks(LANES) {
+        let mut b = [[0.0f64; LANES]; shift_field::COUNT];
+        for l in 0..LANES {
+            let (s, any, fluid) = match chunk.get(l) {
+                Some(&j) => (
+                    &st[j as usize],
+                    1.0,
+                    (j as usize >= n_boundary) as u8 as f64,
+                ),
+                None => (a, 0.0, 0.0),
+            };
+            b[shift_field::X][l] = s.x;
+            b[shift_field::Y][l] = s.y;
+            b[shift_field::VX][l] = s.vx;
+            b[shift_field::VY][l] = s.vy;
+            b[shift_field::RHO][l] = s.rho;
+            b[shift_field::VOLUME][l] = any * m.mass * s.inv_rho;
+            b[shift_field::FLUID][l] = fluid;
+        }
+        for l in 0..LANES {
+            let dx = a.x - b[shift_field::X][l];
+            let dy = a.y - b[shift_field::Y][l];
+            let r = (dx * dx + dy * dy).max(1e-300).sqrt();
+            // F is zero beyond the support, so the list's skin adds nothing.
+            let vf = b[shift_field::VOLUME][l] * kernel_f(r, 1.0 / r);
+            let (xx, xy, yy) = (vf * dx * dx, vf * dx * dy, vf * dy * dy);
+            acc[0][l] -= xx;
+            acc[1][l] -= xy;
+            acc[2][l] -= yy;
+            acc[3][l] += vf * dx;
+            acc[4][l] += vf * dy;
+            if !GRADIENTS {
+                continue;
+            }
+            let f = b[shift_field::FLUID][l];
+            acc[5][l] -= f * xx;
+            acc[6][l] -= f * xy;
+            acc[7][l] -= f * yy;
+            let vff = f * vf;
+            for (q, v, own) in [
+                (8, shift_field::VX, a.vx),
+                (10, shift_field::VY, a.vy),
+                (12, shift_field::RHO, a.rho),
+            ] {
+                let d = vff * (b[v][l] - own);
+                acc[q][l] += d * dx;
+                acc[q + 1][l] += d * dy;
+            }
+        }
+    }
+    lane_totals(&acc)
+}
+
+/// Sum over one neighbour row, `LANES` neighbours at a time with no branches, so that the lanes vectorise; the
+/// AVX-512 and AVX2 builds are chosen at run time (portable binaries). Every build does the same IEEE operations
+/// in the same order (no fused multiply–add: Rust never contracts), and lane sums are combined in a fixed
+/// order, so the result depends only on the row: not on the thread count nor on the CPU's vector width.
+// Index loops over lanes on purpose: that is the shape the vectoriser needs.
+#[allow(clippy::needless_range_loop)]
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq", "x86_64+avx2+avx"))]
+fn row_sum<
+    's,
+    const VISCOUS: bool,
+    const RENORM: bool,
+    S: Fn(usize) -> &'s PairState,
+    K: Fn(f64, f64) -> f64,
+>(
+    m: &PairModel,
+    a: &PairState,
+    row: &[u32],
+    state: &S,
+    n_boundary: usize,
+    kernel_f: &K,
+) -> PairTerms {
+    let ga = [a.grad_rho[0] as f64, a.grad_rho[1] as f64];
+    let mut acc = [[0.0f64; LANES]; 4];
+    for chunk in row.chunks(LANES) {
+        // One array per field (see `gather`: whole cache lines transposed where AVX2 is present). Padding lanes
+        // hold particle a itself with no kind: dx = dy = 0 makes every one of their terms exactly zero.
+        let mut b: Lanes = [[0.0f64; LANES]; field::COUNT];
+        gather::gather(a, chunk, state, n_boundary, m.n_repulsive, RENORM, &mut b);
+        let r0_sq = m.r0 * m.r0;
+        let hydro = if m.hydrostatic_diffusion {
+            m.rho0_over_c0_sq
+        } else {
+            0.0
+        };
+        for l in 0..LANES {
+            let dx = a.x - b[field::X][l];
+            let dy = a.y - b[field::Y][l];
+            let r2 = dx * dx + dy * dy;
+            let r = r2.max(1e-300).sqrt();
+            let inv_r = 1.0 / r;
+            let f = kernel_f(r, inv_r);
+            let dvx = a.vx - b[field::VX][l];
+            let dvy = a.vy - b[field::VY][l];
+            let vdotr = dvx * dx + dvy * dy;
+            let inv = 1.0 / (r2 + m.eta_sq);
+            let inv_rho_sum = 1.0 / (a.rho + b[field::RHO][l]);
+            let mf = m.mass * f;
+            // Continuity, with δ-SPH between fluid particles (Fourtakas: less the hydrostatic difference;
+            // Antuono: less the mean of the two renormalised gradients along r_ab).
+            let d = if RENORM {
+                a.rho
+                    - b[field::RHO][l]
+                    - 0.5
+                        * ((ga[0] + b[field::GRAD_RHO_X][l]) * dx
+                            + (ga[1] + b[field::GRAD_RHO_Y][l]) * dy)
+            } else {
+                a.rho - b[field::RHO][l] - hydro * (m.gravity[0] * dx + m.gravity[1] * dy)
+            };
+            let drho = mf * vdotr
+                + b[field::FLUID][l] * m.diffusion * d * r2 * inv * mf * b[field::INV_RHO][l];
+            // Pressure and Monaghan's Π (approaching pairs only: min(μ, 0)), Lo & Shao laminar viscosity.
+            // (μ also sets the viscous time-step limit, so it stays without viscosity.)
+            let mu = m.h * vdotr * inv;
+            // Monaghan (1994) repulsion from the seed's wall particles inside r0. 1/r is capped at 100/r0 so
+            // that padding lanes (r = 0) stay finite; a real pair never comes that close.
+            let inv_r_rep = inv_r.min(100.0 / m.r0);
+            let inv_r2_rep = inv_r_rep * inv_r_rep;
+            let q2 = r0_sq * inv_r2_rep;
+            let q4 = q2 * q2;
+            let near = if r2 < r0_sq {
+                b[field::REPULSIVE][l]
+            } else {
+                0.0
+            };
+            let fr = near * m.repulsion * (q4 * q4 * q4 - q4) * inv_r2_rep;
+            acc[0][l] += drho;
+            if VISCOUS {
+                let pij = a.p_over_rho2 + b[field::P_OVER_RHO2][l]
+                    - m.alpha * m.c0 * mu.min(0.0) * 2.0 * inv_rho_sum;
+                let lam = mf * m.nu4 * r2 * inv * inv_rho_sum;
+                acc[1][l] += (fr - mf * pij) * dx + lam * dvx;
+                acc[2][l] += (fr - mf * pij) * dy + lam * dvy;
+            } else {
+                let pij = a.p_over_rho2 + b[field::P_OVER_RHO2][l];
+                acc[1][l] += (fr - mf * pij) * dx;
+                acc[2][l] += (fr - mf * pij) * dy;
+            }
+            // Only pairs within the support count towards the viscous time-step limit.
+            acc[3][l] = acc[3][l].max(if r2 < m.support_sq { mu.abs() } else { 0.0 });
+        }
+    }
+    let mut t = PairTerms::default();
+    for l in 0..LANES {
+        t.drho += acc[0][l];
+        t.ax += acc[1][l];
+        t.ay += acc[2][l];
+        t.visc = t.visc.max(acc[3][l]);
+    }
+    t
+}
