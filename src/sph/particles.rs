@@ -3,9 +3,13 @@
 //! Order: boundary particles first (`0..n_boundary`), of which the evolving ones (`0..n_evolving`: the seed's wall
 //! line, or every DBC line) come first; then fluid (`n_boundary..`). Boundary order never changes, so mirror
 //! parents are plain indices; fluid is re-sorted by cell for locality, carrying `id` along.
+//!
+//! The fields that the re-sort carries and a snapshot saves are listed once, in [`ParticleFields`]; `Particles`
+//! permutes, saves and restores them through that list.
 
 use super::methods::BoundaryMethod;
 use super::params::{Beach, FluidBlock, Geometry, Params, WallId};
+use serde::{Deserialize, Serialize};
 
 /// What a particle is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -21,7 +25,7 @@ pub enum ParticleKind {
     Paddle,
 }
 
-/// Struct-of-arrays particle state.
+/// Struct-of-arrays particle state. The per-particle fields that change are those of [`ParticleFields`].
 #[derive(Clone, Debug, Default)]
 pub struct Particles {
     pub x: Vec<f64>,
@@ -40,7 +44,172 @@ pub struct Particles {
     pub n_evolving: usize,
 }
 
+/// The per-particle fields that a step changes and that the fluid's re-sort carries, listed once, in the order a
+/// snapshot holds them: what [`Particles::permute_fluid`] re-sorts and [`Particles::save_fields`] /
+/// [`Particles::restore_fields`] copy. Generic over how each field is held: owned (`Vec`) or borrowed from a
+/// [`Particles`]. (The boundary's fields are fixed by the layout, so neither re-sorted nor saved.)
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ParticleFields<F, I> {
+    pub x: F,
+    pub y: F,
+    pub vx: F,
+    pub vy: F,
+    pub rho: F,
+    pub p: F,
+    pub id: I,
+}
+
+impl<F, I> ParticleFields<F, I> {
+    /// The real-valued fields in the list's order, and the ids.
+    pub fn into_parts(self) -> ([F; 6], I) {
+        let ParticleFields {
+            x,
+            y,
+            vx,
+            vy,
+            rho,
+            p,
+            id,
+        } = self;
+        ([x, y, vx, vy, rho, p], id)
+    }
+
+    /// Each real-valued field through `f`, the ids through `g`.
+    pub fn map<G, J>(
+        self,
+        mut f: impl FnMut(F) -> G,
+        g: impl FnOnce(I) -> J,
+    ) -> ParticleFields<G, J> {
+        let ParticleFields {
+            x,
+            y,
+            vx,
+            vy,
+            rho,
+            p,
+            id,
+        } = self;
+        ParticleFields {
+            x: f(x),
+            y: f(y),
+            vx: f(vx),
+            vy: f(vy),
+            rho: f(rho),
+            p: f(p),
+            id: g(id),
+        }
+    }
+
+    /// Each field borrowed.
+    pub fn each_ref(&self) -> ParticleFields<&F, &I> {
+        let ParticleFields {
+            x,
+            y,
+            vx,
+            vy,
+            rho,
+            p,
+            id,
+        } = self;
+        ParticleFields {
+            x,
+            y,
+            vx,
+            vy,
+            rho,
+            p,
+            id,
+        }
+    }
+}
+
 impl Particles {
+    /// The fields of [`ParticleFields`], borrowed. Destructured without `..`, so that a field added to `Particles`
+    /// must be put on the list or named here as fixed.
+    pub fn fields(&self) -> ParticleFields<&Vec<f64>, &Vec<u32>> {
+        let Particles {
+            x,
+            y,
+            vx,
+            vy,
+            rho,
+            p,
+            id,
+            boundary_kind: _,
+            boundary_wall: _,
+            mirror_parent: _,
+            n_boundary: _,
+            n_evolving: _,
+        } = self;
+        ParticleFields {
+            x,
+            y,
+            vx,
+            vy,
+            rho,
+            p,
+            id,
+        }
+    }
+
+    /// [`Particles::fields`], mutably borrowed.
+    fn fields_mut(&mut self) -> ParticleFields<&mut Vec<f64>, &mut Vec<u32>> {
+        let Particles {
+            x,
+            y,
+            vx,
+            vy,
+            rho,
+            p,
+            id,
+            boundary_kind: _,
+            boundary_wall: _,
+            mirror_parent: _,
+            n_boundary: _,
+            n_evolving: _,
+        } = self;
+        ParticleFields {
+            x,
+            y,
+            vx,
+            vy,
+            rho,
+            p,
+            id,
+        }
+    }
+
+    /// Re-sort the fluid: every field of the list takes `f[nb + k] = f[nb + perm[k]]`, through the scratch
+    /// buffers.
+    pub fn permute_fluid(
+        &mut self,
+        perm: &[u32],
+        scratch_f: &mut Vec<f64>,
+        scratch_u: &mut Vec<u32>,
+    ) {
+        let nb = self.n_boundary;
+        let (reals, id) = self.fields_mut().into_parts();
+        for arr in reals {
+            permute(&mut arr[nb..], perm, scratch_f);
+        }
+        permute(&mut id[nb..], perm, scratch_u);
+    }
+
+    /// A copy of the list's fields, for a snapshot.
+    pub fn save_fields(&self) -> ParticleFields<Vec<f64>, Vec<u32>> {
+        self.fields().map(Vec::clone, Vec::clone)
+    }
+
+    /// Put saved fields back (the caller has checked their lengths).
+    pub fn restore_fields(&mut self, saved: ParticleFields<Vec<f64>, Vec<u32>>) {
+        let (reals, id) = self.fields_mut().into_parts();
+        let (saved_reals, saved_id) = saved.into_parts();
+        for (field, saved) in reals.into_iter().zip(saved_reals) {
+            *field = saved;
+        }
+        *id = saved_id;
+    }
+
     pub fn len(&self) -> usize {
         self.x.len()
     }
@@ -251,4 +420,11 @@ impl Particles {
             self.rho[i] = params.density_at(p_b[src]);
         }
     }
+}
+
+/// `a[k] = a[perm[k]]`, through `scratch`.
+pub(crate) fn permute<T: Copy + Send + Sync>(a: &mut [T], perm: &[u32], scratch: &mut Vec<T>) {
+    scratch.clear();
+    scratch.extend(perm.iter().map(|&j| a[j as usize]));
+    a.copy_from_slice(scratch);
 }

@@ -3,6 +3,7 @@
 
 use super::Flume;
 use crate::sph::nnps::Points;
+use crate::sph::particles::permute;
 use rayon::prelude::*;
 
 impl Flume {
@@ -87,18 +88,8 @@ impl Flume {
         );
         self.perm.clear();
         self.perm.extend_from_slice(self.sorter.order());
-        let ps = &mut self.ps;
-        for arr in [
-            &mut ps.x,
-            &mut ps.y,
-            &mut ps.vx,
-            &mut ps.vy,
-            &mut ps.rho,
-            &mut ps.p,
-        ] {
-            permute(&mut arr[nb..], &self.perm, &mut self.scratch_f);
-        }
-        permute(&mut ps.id[nb..], &self.perm, &mut self.scratch_u);
+        self.ps
+            .permute_fluid(&self.perm, &mut self.scratch_f, &mut self.scratch_u);
         // Leapfrog's carried rates follow their particles, and so do the indices of their extremes.
         if let Some(st) = &mut self.carried {
             let r = &mut self.rates;
@@ -114,6 +105,7 @@ impl Flume {
                 }
             }
         }
+        let ps = &self.ps;
         let pts = Points::new(&ps.x, &ps.y);
         self.cells.build(pts, self.list_radius);
         self.cells.fill(pts, self.list_radius, &mut self.nl);
@@ -123,11 +115,4 @@ impl Flume {
         self.ref_y.extend_from_slice(&ps.y);
         self.stats.neighbour_rebuilds += 1;
     }
-}
-
-/// `a[k] = a[perm[k]]`, through `scratch`.
-fn permute<T: Copy + Send + Sync>(a: &mut [T], perm: &[u32], scratch: &mut Vec<T>) {
-    scratch.clear();
-    scratch.extend(perm.iter().map(|&j| a[j as usize]));
-    a.copy_from_slice(scratch);
 }

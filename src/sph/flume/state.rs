@@ -8,6 +8,7 @@ use super::Flume;
 use crate::sph::nnps::Points;
 use crate::sph::paddle::{CommandDrive, CommandLimits, Knot};
 use crate::sph::pair::RateStats;
+use crate::sph::particles::ParticleFields;
 use crate::sph::{FlumeStats, SimError};
 use serde::{Deserialize, Serialize};
 
@@ -36,13 +37,9 @@ struct Snapshot {
     format: u32,
     version: String,
     fingerprint: u64,
-    x: Vec<f64>,
-    y: Vec<f64>,
-    vx: Vec<f64>,
-    vy: Vec<f64>,
-    rho: Vec<f64>,
-    p: Vec<f64>,
-    id: Vec<u32>,
+    /// x, y, vx, vy, ρ, p and id, the particles' own list (postcard writes a nested struct's fields inline, so
+    /// the bytes are those of the seven fields in place).
+    particles: ParticleFields<Vec<f64>, Vec<u32>>,
     ref_x: Vec<f64>,
     ref_y: Vec<f64>,
     time_s: f64,
@@ -80,18 +77,11 @@ impl Flume {
 
     /// The state as bytes (postcard). Restoring it into a flume made from the same scene continues bit-identically.
     pub fn save_state(&self) -> Vec<u8> {
-        let ps = &self.ps;
         let s = Snapshot {
             format: STATE_FORMAT,
             version: env!("CARGO_PKG_VERSION").to_string(),
             fingerprint: self.fingerprint(),
-            x: ps.x.clone(),
-            y: ps.y.clone(),
-            vx: ps.vx.clone(),
-            vy: ps.vy.clone(),
-            rho: ps.rho.clone(),
-            p: ps.p.clone(),
-            id: ps.id.clone(),
+            particles: self.ps.save_fields(),
             ref_x: self.ref_x.clone(),
             ref_y: self.ref_y.clone(),
             time_s: self.time_s,
@@ -135,24 +125,18 @@ impl Flume {
             });
         }
         let n = self.ps.len();
-        let lengths = [
-            s.x.len(),
-            s.y.len(),
-            s.vx.len(),
-            s.vy.len(),
-            s.rho.len(),
-            s.p.len(),
-            s.id.len(),
-            s.ref_x.len(),
-            s.ref_y.len(),
-        ];
-        if lengths.iter().any(|&l| l != n) {
+        let (fields, ids) = s.particles.each_ref().into_parts();
+        let lengths = fields.iter().map(|v| v.len());
+        if lengths
+            .chain([ids.len(), s.ref_x.len(), s.ref_y.len()])
+            .any(|l| l != n)
+        {
             return Err(StateError::Inconsistent(
                 "particle count differs from the scene's",
             ));
         }
         let mut seen = vec![false; n];
-        for &i in &s.id {
+        for &i in ids {
             match seen.get_mut(i as usize) {
                 Some(f) if !*f => *f = true,
                 _ => {
@@ -165,8 +149,9 @@ impl Flume {
         // A flume that has not failed holds only finite values (its checks guarantee it): a snapshot that does
         // not was damaged or made up, and would poison the neighbour search.
         if s.failed.is_none()
-            && ![&s.x, &s.y, &s.vx, &s.vy, &s.rho, &s.p, &s.ref_x, &s.ref_y]
-                .iter()
+            && !fields
+                .into_iter()
+                .chain([&s.ref_x, &s.ref_y])
                 .all(|v| v.iter().all(|x| x.is_finite()))
         {
             return Err(StateError::Inconsistent(
@@ -216,14 +201,7 @@ impl Flume {
                 "the snapshot's paddle is driven differently (commands vs prescribed motion)",
             ));
         }
-        let ps = &mut self.ps;
-        ps.x = s.x;
-        ps.y = s.y;
-        ps.vx = s.vx;
-        ps.vy = s.vy;
-        ps.rho = s.rho;
-        ps.p = s.p;
-        ps.id = s.id;
+        self.ps.restore_fields(s.particles);
         self.ref_x = s.ref_x;
         self.ref_y = s.ref_y;
         self.time_s = s.time_s;

@@ -47,21 +47,15 @@ pub(super) fn fluid_index_of_id(f: &Flume, id: u32) -> usize {
 
 fn same_bits(a: &Flume, b: &Flume) {
     assert_eq!(a.time().to_bits(), b.time().to_bits());
-    for (name, u, v) in [
-        ("x", &a.ps.x, &b.ps.x),
-        ("y", &a.ps.y, &b.ps.y),
-        ("vx", &a.ps.vx, &b.ps.vx),
-        ("vy", &a.ps.vy, &b.ps.vy),
-        ("rho", &a.ps.rho, &b.ps.rho),
-        ("p", &a.ps.p, &b.ps.p),
-    ] {
+    let ((u, u_id), (v, v_id)) = (a.ps.fields().into_parts(), b.ps.fields().into_parts());
+    for (k, (u, v)) in u.into_iter().zip(v).enumerate() {
         assert!(
             u.iter()
                 .zip(v.iter())
                 .all(|(p, q)| p.to_bits() == q.to_bits()),
-            "{name} differs"
+            "field {k} of the particles (x, y, vx, vy, rho, p) differs"
         );
     }
-    assert_eq!(a.ps.id, b.ps.id);
+    assert_eq!(u_id, v_id);
     assert_eq!(a.stats(), b.stats());
 }
