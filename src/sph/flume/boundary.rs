@@ -1,5 +1,6 @@
-//! The boundary: the paddle's particles moved by their drive, the walls' pressure (mirror particles copy
-//! their parents; Adami et al.'s walls extrapolate from the fluid).
+//! The boundary: the paddle's particles moved by their drive, and the pressure stage: the equation of state for
+//! the fluid and the evolving boundary particles, then the walls' own rule (under continuity, mirror particles
+//! copy their parents; Adami et al.'s walls extrapolate from the fluid).
 
 use super::Flume;
 use crate::sph::eos::tait_pressure;
@@ -60,6 +61,8 @@ impl Flume {
         self.paddle_speed = self.paddle_speed.max(fastest * u_m_s.abs());
     }
 
+    /// Pressure of every particle: the equation of state for the fluid and the evolving boundary particles,
+    /// then the boundary's own rule (continuity walls' mirrors copy their parents, or Adami et al.'s walls).
     pub(super) fn update_pressure(&mut self) {
         let (rho0, b, gamma) = (
             self.params.rho0_kg_m3,
@@ -79,15 +82,29 @@ impl Flume {
             .with_min_len(1024)
             .for_each(|(p, &r)| *p = tait_pressure(r, rho0, b, gamma));
         if self.params.boundary.boundary_continuity() {
-            for i in ne..nb {
-                let j = ps.mirror_parent[i] as usize;
-                ps.p[i] = ps.p[j];
-                ps.rho[i] = ps.rho[j];
-            }
-            return;
+            self.mirrors_copy_parents();
+        } else {
+            self.adami_wall_pressure();
         }
-        // Adami et al. (2012), eq. 27: p_w = Σ_f (p_f + ρ_f (g − a_w)·(r_w − r_f)) W_wf / Σ_f W_wf, a_w the
-        // wall's acceleration (the paddle's; 0 elsewhere).
+    }
+
+    /// Walls whose density evolves by continuity: each mirror particle takes its parent's pressure and density.
+    fn mirrors_copy_parents(&mut self) {
+        let ps = &mut self.ps;
+        for i in ps.n_evolving..ps.n_boundary {
+            let j = ps.mirror_parent[i] as usize;
+            ps.p[i] = ps.p[j];
+            ps.rho[i] = ps.rho[j];
+        }
+    }
+
+    /// Adami et al. (2012), eq. 27: p_w = Σ_f (p_f + ρ_f (g − a_w)·(r_w − r_f)) W_wf / Σ_f W_wf, a_w the wall's
+    /// acceleration (the paddle's; 0 elsewhere), from the fluid's pressure just updated. The mirrors behind
+    /// extrapolate hydrostatically from their parents, and every boundary particle's density follows its pressure.
+    fn adami_wall_pressure(&mut self) {
+        let rho0 = self.params.rho0_kg_m3;
+        let ps = &mut self.ps;
+        let (ne, nb) = (ps.n_evolving, ps.n_boundary);
         let kernel = *self.model.kernel();
         let [gx, gy] = self.params.gravity_m_s2;
         let wall_ax = &self.wall_ax;
