@@ -30,7 +30,9 @@ pub fn gather<'s, S: Fn(usize) -> &'s PairState>(
             for (p, &j) in s.iter_mut().zip(chunk) {
                 *p = state(j as usize);
             }
-            // SAFETY: AVX2 is present (checked above); every pointer is to a live, 64-byte aligned PairState.
+            // SAFETY: AVX2 is present (checked above). Every pointer in `s` is to a live `PairState` (`a`, or one
+            // `state` lends for this call), 64-byte aligned by its type, so the two aligned 32-byte loads of each
+            // line stay inside it; `avx2::flags` reads `LANES` indices only when the chunk holds that many.
             unsafe {
                 avx2::transpose(&s, b, renorm);
                 if chunk.len() == LANES {
@@ -161,6 +163,9 @@ mod avx2 {
     }
 
     /// Rows r0…r3 of a 4 × 4 matrix of doubles to its columns.
+    ///
+    /// # Safety
+    /// AVX must be available (AVX2 implies it).
     #[inline(always)]
     unsafe fn transpose4(r0: __m256d, r1: __m256d, r2: __m256d, r3: __m256d) -> [__m256d; 4] {
         let t0 = _mm256_unpacklo_pd(r0, r1); // [a0 b0 a2 b2]

@@ -6,6 +6,8 @@
 //! row's arithmetic (the hot loop); `gather`, which fills that loop's lanes from the packed states; `state`, the
 //! packed state and the lanes' layout that both read; `model`, the constants resolved from the parameters.
 
+// `std::arch` intrinsics for the AVX2 transpose; each block says why it is sound.
+#[allow(unsafe_code)]
 mod gather;
 mod model;
 mod row;
