@@ -74,13 +74,9 @@ impl<F, I> ParticleFields<F, I> {
         ([x, y, vx, vy, rho, p], id)
     }
 
-    /// Each real-valued field through `f`, the ids through `g`.
-    pub fn map<G, J>(
-        self,
-        mut f: impl FnMut(F) -> G,
-        g: impl FnOnce(I) -> J,
-    ) -> ParticleFields<G, J> {
-        let ParticleFields {
+    /// The inverse of [`ParticleFields::into_parts`].
+    pub fn from_parts([x, y, vx, vy, rho, p]: [F; 6], id: I) -> Self {
+        ParticleFields {
             x,
             y,
             vx,
@@ -88,45 +84,27 @@ impl<F, I> ParticleFields<F, I> {
             rho,
             p,
             id,
-        } = self;
-        ParticleFields {
-            x: f(x),
-            y: f(y),
-            vx: f(vx),
-            vy: f(vy),
-            rho: f(rho),
-            p: f(p),
-            id: g(id),
         }
+    }
+
+    /// Each real-valued field through `f`, the ids through `g`.
+    pub fn map<G, J>(self, f: impl FnMut(F) -> G, g: impl FnOnce(I) -> J) -> ParticleFields<G, J> {
+        let (reals, id) = self.into_parts();
+        ParticleFields::from_parts(reals.map(f), g(id))
     }
 
     /// Each field borrowed.
     pub fn each_ref(&self) -> ParticleFields<&F, &I> {
-        let ParticleFields {
-            x,
-            y,
-            vx,
-            vy,
-            rho,
-            p,
-            id,
-        } = self;
-        ParticleFields {
-            x,
-            y,
-            vx,
-            vy,
-            rho,
-            p,
-            id,
-        }
+        let reals = [&self.x, &self.y, &self.vx, &self.vy, &self.rho, &self.p];
+        ParticleFields::from_parts(reals, &self.id)
     }
 }
 
-impl Particles {
-    /// The fields of [`ParticleFields`], borrowed. Destructured without `..`, so that a field added to `Particles`
-    /// must be put on the list or named here as fixed.
-    pub fn fields(&self) -> ParticleFields<&Vec<f64>, &Vec<u32>> {
+/// The fields of `$ps` (a `&Particles` or a `&mut Particles`) on the [`ParticleFields`] list, borrowed as `$ps`
+/// is. Destructured without `..`, so that a field added to `Particles` must be put on the list or named here as
+/// fixed.
+macro_rules! listed_fields {
+    ($ps:expr) => {{
         let Particles {
             x,
             y,
@@ -140,43 +118,20 @@ impl Particles {
             mirror_parent: _,
             n_boundary: _,
             n_evolving: _,
-        } = self;
-        ParticleFields {
-            x,
-            y,
-            vx,
-            vy,
-            rho,
-            p,
-            id,
-        }
+        } = $ps;
+        ParticleFields::from_parts([x, y, vx, vy, rho, p], id)
+    }};
+}
+
+impl Particles {
+    /// The fields of [`ParticleFields`], borrowed.
+    pub fn fields(&self) -> ParticleFields<&Vec<f64>, &Vec<u32>> {
+        listed_fields!(self)
     }
 
-    /// [`Particles::fields`], mutably borrowed.
+    /// The fields of [`ParticleFields`], mutably borrowed.
     fn fields_mut(&mut self) -> ParticleFields<&mut Vec<f64>, &mut Vec<u32>> {
-        let Particles {
-            x,
-            y,
-            vx,
-            vy,
-            rho,
-            p,
-            id,
-            boundary_kind: _,
-            boundary_wall: _,
-            mirror_parent: _,
-            n_boundary: _,
-            n_evolving: _,
-        } = self;
-        ParticleFields {
-            x,
-            y,
-            vx,
-            vy,
-            rho,
-            p,
-            id,
-        }
+        listed_fields!(self)
     }
 
     /// Re-sort the fluid: every field of the list takes `f[nb + k] = f[nb + perm[k]]`, through the scratch

@@ -182,15 +182,21 @@ fn lane_totals<const N: usize>(acc: &[[f64; LANES]; N]) -> [f64; N] {
     t
 }
 
-/// The rows of [`gradient_sum`]'s lane arrays (a smaller layout than [`field`]'s, filled lane by lane).
-mod gradient_field {
+/// The rows of the lane arrays of the two smaller passes, [`gradient_sum`] and [`shift_sum`] (a layout of their
+/// own, filled lane by lane; each pass fills the rows it reads).
+mod pass_field {
     pub const X: usize = 0;
     pub const Y: usize = 1;
-    pub const RHO: usize = 2;
-    pub const INV_RHO: usize = 3;
+    pub const VX: usize = 2;
+    pub const VY: usize = 3;
+    pub const RHO: usize = 4;
+    /// 1 / ρ.
+    pub const INV_RHO: usize = 5;
+    /// The neighbour's volume m/ρ, 0 on padding.
+    pub const VOLUME: usize = 6;
     /// 1 for a fluid neighbour, 0 for a boundary particle and on padding.
-    pub const FLUID: usize = 4;
-    pub const COUNT: usize = 5;
+    pub const FLUID: usize = 7;
+    pub const COUNT: usize = 8;
 }
 
 /// [`PairModel::gradient_row`], `LANES` neighbours at a time as in [`row_sum`] (same padding, same fixed order).
@@ -206,49 +212,33 @@ fn gradient_sum<K: Fn(f64, f64) -> f64>(
 ) -> [f64; 5] {
     let mut acc = [[0.0f64; LANES]; 5];
     for chunk in row.chunks(LANES) {
-        let mut b = [[0.0f64; LANES]; gradient_field::COUNT];
+        let mut b = [[0.0f64; LANES]; pass_field::COUNT];
         for l in 0..LANES {
             let (s, fluid) = match chunk.get(l) {
                 Some(&j) => (&st[j as usize], (j as usize >= n_boundary) as u8 as f64),
                 None => (a, 0.0),
             };
-            b[gradient_field::X][l] = s.x;
-            b[gradient_field::Y][l] = s.y;
-            b[gradient_field::RHO][l] = s.rho;
-            b[gradient_field::INV_RHO][l] = s.inv_rho;
-            b[gradient_field::FLUID][l] = fluid;
+            b[pass_field::X][l] = s.x;
+            b[pass_field::Y][l] = s.y;
+            b[pass_field::RHO][l] = s.rho;
+            b[pass_field::INV_RHO][l] = s.inv_rho;
+            b[pass_field::FLUID][l] = fluid;
         }
         for l in 0..LANES {
-            let dx = a.x - b[gradient_field::X][l];
-            let dy = a.y - b[gradient_field::Y][l];
+            let dx = a.x - b[pass_field::X][l];
+            let dy = a.y - b[pass_field::Y][l];
             let r = (dx * dx + dy * dy).max(1e-300).sqrt();
-            let vf = b[gradient_field::FLUID][l]
-                * m.mass
-                * b[gradient_field::INV_RHO][l]
-                * kernel_f(r, 1.0 / r);
+            let vf =
+                b[pass_field::FLUID][l] * m.mass * b[pass_field::INV_RHO][l] * kernel_f(r, 1.0 / r);
             acc[0][l] -= vf * dx * dx;
             acc[1][l] -= vf * dx * dy;
             acc[2][l] -= vf * dy * dy;
-            let dr = vf * (b[gradient_field::RHO][l] - a.rho);
+            let dr = vf * (b[pass_field::RHO][l] - a.rho);
             acc[3][l] += dr * dx;
             acc[4][l] += dr * dy;
         }
     }
     lane_totals(&acc)
-}
-
-/// The rows of [`shift_sum`]'s lane arrays (its own layout, filled lane by lane).
-mod shift_field {
-    pub const X: usize = 0;
-    pub const Y: usize = 1;
-    pub const VX: usize = 2;
-    pub const VY: usize = 3;
-    pub const RHO: usize = 4;
-    /// The neighbour's volume m/ρ, 0 on padding.
-    pub const VOLUME: usize = 5;
-    /// 1 for a fluid neighbour, 0 for a boundary particle and on padding.
-    pub const FLUID: usize = 6;
-    pub const COUNT: usize = 7;
 }
 
 /// [`PairModel::shift_row`], `LANES` neighbours at a time as in [`row_sum`] (same padding, same fixed order).
@@ -265,7 +255,7 @@ fn shift_sum<const GRADIENTS: bool, K: Fn(f64, f64) -> f64>(
 ) -> [f64; 14] {
     let mut acc = [[0.0f64; LANES]; 14];
     for chunk in row.chunks(LANES) {
-        let mut b = [[0.0f64; LANES]; shift_field::COUNT];
+        let mut b = [[0.0f64; LANES]; pass_field::COUNT];
         for l in 0..LANES {
             let (s, any, fluid) = match chunk.get(l) {
                 Some(&j) => (
@@ -275,20 +265,20 @@ fn shift_sum<const GRADIENTS: bool, K: Fn(f64, f64) -> f64>(
                 ),
                 None => (a, 0.0, 0.0),
             };
-            b[shift_field::X][l] = s.x;
-            b[shift_field::Y][l] = s.y;
-            b[shift_field::VX][l] = s.vx;
-            b[shift_field::VY][l] = s.vy;
-            b[shift_field::RHO][l] = s.rho;
-            b[shift_field::VOLUME][l] = any * m.mass * s.inv_rho;
-            b[shift_field::FLUID][l] = fluid;
+            b[pass_field::X][l] = s.x;
+            b[pass_field::Y][l] = s.y;
+            b[pass_field::VX][l] = s.vx;
+            b[pass_field::VY][l] = s.vy;
+            b[pass_field::RHO][l] = s.rho;
+            b[pass_field::VOLUME][l] = any * m.mass * s.inv_rho;
+            b[pass_field::FLUID][l] = fluid;
         }
         for l in 0..LANES {
-            let dx = a.x - b[shift_field::X][l];
-            let dy = a.y - b[shift_field::Y][l];
+            let dx = a.x - b[pass_field::X][l];
+            let dy = a.y - b[pass_field::Y][l];
             let r = (dx * dx + dy * dy).max(1e-300).sqrt();
             // F is zero beyond the support, so the list's skin adds nothing.
-            let vf = b[shift_field::VOLUME][l] * kernel_f(r, 1.0 / r);
+            let vf = b[pass_field::VOLUME][l] * kernel_f(r, 1.0 / r);
             let (xx, xy, yy) = (vf * dx * dx, vf * dx * dy, vf * dy * dy);
             acc[0][l] -= xx;
             acc[1][l] -= xy;
@@ -298,15 +288,15 @@ fn shift_sum<const GRADIENTS: bool, K: Fn(f64, f64) -> f64>(
             if !GRADIENTS {
                 continue;
             }
-            let f = b[shift_field::FLUID][l];
+            let f = b[pass_field::FLUID][l];
             acc[5][l] -= f * xx;
             acc[6][l] -= f * xy;
             acc[7][l] -= f * yy;
             let vff = f * vf;
             for (q, v, own) in [
-                (8, shift_field::VX, a.vx),
-                (10, shift_field::VY, a.vy),
-                (12, shift_field::RHO, a.rho),
+                (8, pass_field::VX, a.vx),
+                (10, pass_field::VY, a.vy),
+                (12, pass_field::RHO, a.rho),
             ] {
                 let d = vff * (b[v][l] - own);
                 acc[q][l] += d * dx;
