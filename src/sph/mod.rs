@@ -1,17 +1,18 @@
 //! The physics core: pure, deterministic, no I/O, no clocks. The caller owns time.
 
+pub mod eos;
 pub mod error;
 pub mod flume;
-mod gather;
 pub mod kernel;
 pub mod methods;
 pub mod nnps;
 pub mod paddle;
+pub mod pair;
 pub mod params;
 pub mod particles;
-pub mod physics;
 pub mod probes;
 pub mod rng;
+pub mod sponge;
 
 pub use error::{FailureKind, SimError, Stage};
 pub use flume::{fnv1a, Flume, FlumeStats, StageObserver, StateError};

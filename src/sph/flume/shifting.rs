@@ -1,8 +1,9 @@
 //! Particle shifting ([`ParticleShifting::Lind2012`]): a stage of its own, after the positions are updated.
 
-use super::{for_each_fluid, free_surface, Flume};
+use super::integrate::{for_each_fluid, free_surface};
+use super::Flume;
 use crate::sph::methods::ParticleShifting;
-use crate::sph::physics::{pack, renormalised};
+use crate::sph::pair::{pack, renormalised};
 use rayon::prelude::*;
 
 /// Below this smaller eigenvalue of the renormalisation matrix a particle is on the free surface (Marrone et al.
