@@ -8,23 +8,17 @@
 //! - [`record`]: MCAP recording, reading and replay (`--drive`);
 //! - `bus` (feature `bus`, on by default): the zenoh node;
 //! - [`run`]: driving a flume to an end time with outputs (CSV, summary) and progress, for the CLI;
-//! - [`sweep`]: speed against accuracy over resolutions and methods, with its chart;
-//! - [`accuracy`]: a target error instead of a spacing, chosen from a sweep;
-//! - [`stability`]: where methods fail, mapped;
-//! - [`bench`]: throughput measurements.
+//! - [`studies`]: speed against accuracy over resolutions and methods (`sweep`), a target error instead of a
+//!   spacing (`accuracy`), where methods fail (`stability`), throughput (`bench`, `nnps_bench`), with their charts.
 
-pub mod accuracy;
-pub mod bench;
 #[cfg(feature = "bus")]
 pub mod bus;
 pub mod cases;
 pub mod cosim;
 pub mod fuzzing;
-pub mod nnps_bench;
 pub mod record;
 pub mod run;
 pub mod scene;
 pub mod sph;
-pub mod stability;
-pub mod sweep;
+pub mod studies;
 pub mod wire;

@@ -516,7 +516,7 @@ mod serve {
         connect: Vec<String>,
         discover: f64,
         timeout: f64,
-    ) -> Result<Box<dyn sphflume::sweep::Runner + Send>, String> {
+    ) -> Result<Box<dyn sphflume::studies::sweep::Runner + Send>, String> {
         let secs = |what: &str, s: f64| {
             if s.is_finite() && s > 0.0 && s <= 86400.0 * 7.0 {
                 Ok(std::time::Duration::from_secs_f64(s))
@@ -548,7 +548,7 @@ mod serve {
         _: Vec<String>,
         _: f64,
         _: f64,
-    ) -> Result<Box<dyn sphflume::sweep::Runner + Send>, String> {
+    ) -> Result<Box<dyn sphflume::studies::sweep::Runner + Send>, String> {
         Err("--workers: this sphflume was built without the `bus` feature (zenoh)".into())
     }
 
@@ -593,7 +593,12 @@ fn main() -> ExitCode {
                 }
                 (Ok(s), None) => s,
                 (Ok((s, _)), Some((target, sweep))) => {
-                    let c = match sphflume::accuracy::choose(&sweep, &sweep_variant, target, &s) {
+                    let c = match sphflume::studies::accuracy::choose(
+                        &sweep,
+                        &sweep_variant,
+                        target,
+                        &s,
+                    ) {
                         Ok(c) => c,
                         Err(e) => {
                             eprintln!("error: {e}");
@@ -858,7 +863,7 @@ fn main() -> ExitCode {
             }
             for &n in &particles {
                 for &t in &threads {
-                    match sphflume::bench::bench_sph(&scene, n, t, warmup, steps) {
+                    match sphflume::studies::bench::bench_sph(&scene, n, t, warmup, steps) {
                         Ok(row) if json => {
                             outln!("{}", serde_json::to_string(&row).expect("serialises"))
                         }
@@ -893,7 +898,7 @@ fn main() -> ExitCode {
             layout,
             json,
             repeats,
-        }) => match sphflume::nnps_bench::measure(&method, &layout, n, repeats) {
+        }) => match sphflume::studies::nnps_bench::measure(&method, &layout, n, repeats) {
             Ok(r) => {
                 match json {
                     true => outln!("{}", serde_json::to_string(&r).expect("serialises")),
@@ -923,12 +928,12 @@ fn main() -> ExitCode {
                 Ok(p) => p,
                 Err(code) => return code,
             };
-            let mut runner: Box<dyn sphflume::sweep::Runner + Send> = match workers {
+            let mut runner: Box<dyn sphflume::studies::sweep::Runner + Send> = match workers {
                 None if !connect.is_empty() => {
                     eprintln!("error: --connect is for --workers");
                     return ExitCode::from(2);
                 }
-                None => Box::new(sphflume::sweep::Local),
+                None => Box::new(sphflume::studies::sweep::Local),
                 Some(p) => match serve::spread(p, connect, discover, worker_timeout) {
                     Ok(r) => r,
                     Err(e) => {
@@ -937,7 +942,7 @@ fn main() -> ExitCode {
                     }
                 },
             };
-            let args = sphflume::sweep::SweepArgs {
+            let args = sphflume::studies::sweep::SweepArgs {
                 case,
                 dx,
                 variants,
@@ -946,7 +951,7 @@ fn main() -> ExitCode {
                 reference_dir: reference,
             };
             match pool.install(|| {
-                sphflume::sweep::sweep_cli_with(&args, runner.as_mut(), |l| outln!("{l}"))
+                sphflume::studies::sweep::sweep_cli_with(&args, runner.as_mut(), |l| outln!("{l}"))
             }) {
                 Ok(_) => ExitCode::SUCCESS,
                 Err(e) => {
@@ -966,7 +971,7 @@ fn main() -> ExitCode {
                 Err(code) => return code,
             };
             let r = pool.install(|| {
-                sphflume::stability::map(&scenes, &reference, |c| {
+                sphflume::studies::stability::map(&scenes, &reference, |c| {
                     outln!(
                         "{:<24} {:<8} {}",
                         c.axis,
@@ -976,7 +981,7 @@ fn main() -> ExitCode {
                 })
             });
             let written = r.and_then(|cells| {
-                sphflume::stability::chart(&cells, &out)?;
+                sphflume::studies::stability::chart(&cells, &out)?;
                 let json = out.with_extension("json");
                 sphflume::run::write_atomic(
                     &json,
@@ -996,13 +1001,15 @@ fn main() -> ExitCode {
                 }
             }
         }
-        Command::Chart(ChartCommand::Nnps { out }) => match sphflume::nnps_bench::chart_cli(&out) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(3)
+        Command::Chart(ChartCommand::Nnps { out }) => {
+            match sphflume::studies::nnps_bench::chart_cli(&out) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(3)
+                }
             }
-        },
+        }
     }
 }
 

@@ -4,7 +4,7 @@
 //! A worker declares the liveliness token `sphflume/@v1/worker/<id>` and the queryable
 //! `sphflume/@v1/worker/<id>/run`, which takes a [`WorkRequest`] (the scene as text, with the files it names, so
 //! that a worker needs no shared filesystem; only the reference data of the validation cases are the worker's
-//! own, `--reference`) and answers a [`WorkReply`]. A sweep point runs through [`crate::sweep::point_from_text`],
+//! own, `--reference`) and answers a [`WorkReply`]. A sweep point runs through [`crate::studies::sweep::point_from_text`],
 //! the code a local sweep runs, so its error, particle count and status are bit-identical to a local run (the
 //! core is deterministic at any thread count); only the wall time differs.
 //!
@@ -16,7 +16,9 @@ use super::config::{zenoh_config, NetOptions};
 use super::keys::WorkerKeys;
 use crate::run::RunError;
 use crate::scene::Scene;
-use crate::sweep::{point_from_text, Local, Point, Runner, SweepArgs, SweepCase, VARIANTS};
+use crate::studies::sweep::{
+    point_from_text, Local, Point, Runner, SweepArgs, SweepCase, VARIANTS,
+};
 use crate::wire::{
     parse_work_request, PointResult, PointSpec, WorkReply, WorkRequest, WorkRequestSchema,
 };
@@ -285,7 +287,7 @@ impl Serving {
                 format!(
                     "point.case {:?}: known cases are {}",
                     spec.case,
-                    crate::sweep::CASES.join(", ")
+                    crate::studies::sweep::CASES.join(", ")
                 )
             })?;
             let p = self
@@ -631,8 +633,13 @@ impl Runner for Spread {
                     Outcome::Failed(i, why) => {
                         note(&format!("{why}; running the point here"));
                         let (dx, v) = &jobs[i];
-                        match crate::sweep::run_point(case, &a.scenes_dir, &a.reference_dir, *dx, v)
-                        {
+                        match crate::studies::sweep::run_point(
+                            case,
+                            &a.scenes_dir,
+                            &a.reference_dir,
+                            *dx,
+                            v,
+                        ) {
                             Ok(p) => (i, p),
                             Err(e) => {
                                 queue.lock().expect("queue").clear();
@@ -651,7 +658,13 @@ impl Runner for Spread {
         for (i, slot) in points.iter_mut().enumerate() {
             if slot.is_none() {
                 let (dx, v) = &jobs[i];
-                let p = crate::sweep::run_point(case, &a.scenes_dir, &a.reference_dir, *dx, v)?;
+                let p = crate::studies::sweep::run_point(
+                    case,
+                    &a.scenes_dir,
+                    &a.reference_dir,
+                    *dx,
+                    v,
+                )?;
                 done(&p);
                 *slot = Some(p);
             }
@@ -681,7 +694,7 @@ fn point_of(case: SweepCase, r: &WorkReply, dx: f64, variant: &str) -> Result<Po
             case.name()
         ));
     }
-    let scale = crate::accuracy::SCALES
+    let scale = crate::studies::accuracy::SCALES
         .iter()
         .find(|s| **s == p.scale)
         .copied()

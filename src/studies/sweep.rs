@@ -208,7 +208,7 @@ pub struct Point {
     pub case: &'static str,
     pub variant: &'static str,
     pub dx_m: f64,
-    /// The length resolution is counted in ([`crate::accuracy::resolution_scale`]) and particles per it
+    /// The length resolution is counted in ([`crate::studies::accuracy::resolution_scale`]) and particles per it
     /// (e.g. H/dx), so that `run --target-error` can carry a point to another scene.
     pub scale: &'static str,
     pub per_scale: f64,
@@ -273,7 +273,7 @@ pub fn point_from_text(
         )
     })?;
     sets.extend(v.sets.iter().cloned());
-    let (scale, length) = crate::accuracy::resolution_scale(&base);
+    let (scale, length) = crate::studies::accuracy::resolution_scale(&base);
     // A variant this case's scene refuses is a row of the sweep (its reason in `status`), not the sweep's end.
     let scene = match Scene::from_text(path, text, &sets) {
         Ok(s) => s,
