@@ -1,0 +1,191 @@
+//! What a sweep writes and prints: `sweep.csv`, `sweep.json`, the chart `sweep.svg`, and a line per point.
+
+use super::case::SweepCase;
+use super::point::{mark_pareto, Point};
+use super::variants::VARIANTS;
+use std::path::{Path, PathBuf};
+
+/// `sweep.csv`: one row per point.
+pub fn csv(points: &[Point]) -> String {
+    let mut s = String::from(
+        "case,variant,dx_m,scale,per_scale,particles,wall_s,steps,error,pareto,status,worker\n",
+    );
+    for p in points {
+        s += &format!(
+            "{},{},{},{},{},{},{:.3},{},{},{},\"{}\",{}\n",
+            p.case,
+            p.variant,
+            p.dx_m,
+            p.scale,
+            p.per_scale,
+            p.particles,
+            p.wall_s,
+            p.steps.map_or(String::new(), |n| n.to_string()),
+            p.error,
+            p.pareto,
+            p.status.replace('"', "'"),
+            p.worker
+        );
+    }
+    s
+}
+
+const COLOURS: &[(u8, u8, u8)] = &[
+    (31, 119, 180),
+    (255, 127, 14),
+    (44, 160, 44),
+    (214, 39, 40),
+    (148, 103, 189),
+    (140, 86, 75),
+    (227, 119, 194),
+];
+
+/// Error against wall time, log–log, one colour per variant (points joined by resolution), the Pareto front
+/// as a black line; failed runs are listed in the caption's corner, not drawn.
+pub fn chart(points: &[Point], title: &str, out: &Path) -> Result<(), String> {
+    use plotters::prelude::*;
+    let e = |e: &dyn std::fmt::Display| format!("chart {}: {e}", out.display());
+    let ok: Vec<&Point> = points
+        .iter()
+        .filter(|p| p.error.is_finite() && p.error > 0.0)
+        .collect();
+    if ok.is_empty() {
+        return Err(format!("chart {}: no point ran", out.display()));
+    }
+    let (w0, w1) = ok.iter().fold((f64::MAX, f64::MIN), |(a, b), p| {
+        (a.min(p.wall_s), b.max(p.wall_s))
+    });
+    let (e0, e1) = ok.iter().fold((f64::MAX, f64::MIN), |(a, b), p| {
+        (a.min(p.error), b.max(p.error))
+    });
+    let (w0, w1) = (
+        10f64.powf(w0.max(1e-3).log10().floor()),
+        10f64.powf(w1.max(1e-3).log10().ceil()),
+    );
+    let (e0, e1) = (
+        10f64.powf(e0.log10().floor()),
+        10f64.powf(e1.log10().ceil()),
+    );
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|x| e(&x))?;
+    }
+    let root = SVGBackend::new(out, (900, 640)).into_drawing_area();
+    root.fill(&WHITE).map_err(|x| e(&x))?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 18))
+        .margin(16)
+        .x_label_area_size(48)
+        .y_label_area_size(72)
+        .build_cartesian_2d((w0..w1).log_scale(), (e0..e1).log_scale())
+        .map_err(|x| e(&x))?;
+    chart
+        .configure_mesh()
+        .x_desc("wall time (s)")
+        .y_desc("error (relative)")
+        .x_label_formatter(&|v| format!("{v:.0e}"))
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .draw()
+        .map_err(|x| e(&x))?;
+    for (k, name) in VARIANTS.iter().enumerate() {
+        let mut pts: Vec<(f64, f64)> = ok
+            .iter()
+            .filter(|p| p.variant == *name)
+            .map(|p| (p.wall_s, p.error))
+            .collect();
+        if pts.is_empty() {
+            continue;
+        }
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let (r, g, b) = COLOURS[k % COLOURS.len()];
+        let colour = RGBColor(r, g, b);
+        chart
+            .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(1)))
+            .map_err(|x| e(&x))?
+            .label(*name)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+        chart
+            .draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))
+            .map_err(|x| e(&x))?;
+    }
+    let mut front: Vec<(f64, f64)> = ok
+        .iter()
+        .filter(|p| p.pareto)
+        .map(|p| (p.wall_s, p.error))
+        .collect();
+    front.sort_by(|a, b| a.0.total_cmp(&b.0));
+    chart
+        .draw_series(LineSeries::new(front.clone(), BLACK.stroke_width(2)))
+        .map_err(|x| e(&x))?
+        .label("Pareto front")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    chart
+        .draw_series(
+            front
+                .iter()
+                .map(|&p| Circle::new(p, 7, BLACK.stroke_width(1))),
+        )
+        .map_err(|x| e(&x))?;
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|x| e(&x))?;
+    root.present().map_err(|x| e(&x))?;
+    Ok(())
+}
+
+/// Where a sweep writes: `DIR/sweep.csv`, `DIR/sweep.json`, `DIR/sweep.svg`.
+pub fn outputs(dir: &Path) -> (PathBuf, PathBuf, PathBuf) {
+    (
+        dir.join("sweep.csv"),
+        dir.join("sweep.json"),
+        dir.join("sweep.svg"),
+    )
+}
+
+/// Mark the Pareto front of `points` and write them as `sweep.csv`, `sweep.json` and `sweep.svg` in `out`.
+pub(super) fn write_outputs(
+    case: SweepCase,
+    points: &mut [Point],
+    out: &Path,
+) -> Result<(PathBuf, PathBuf, PathBuf), String> {
+    mark_pareto(points);
+    let (csv_path, json_path, svg_path) = outputs(out);
+    crate::run::write_atomic(&csv_path, csv(points).as_bytes()).map_err(|e| e.to_string())?;
+    crate::run::write_atomic(
+        &json_path,
+        &serde_json::to_vec_pretty(points).expect("points serialise"),
+    )
+    .map_err(|e| e.to_string())?;
+    let title = format!(
+        "{}: {} against wall time ({} threads)",
+        case.name(),
+        case.metric(),
+        rayon::current_num_threads()
+    );
+    chart(points, &title, &svg_path)?;
+    Ok((csv_path, json_path, svg_path))
+}
+
+/// The line `sphflume sweep` prints for a point.
+pub fn point_line(p: &Point) -> String {
+    format!(
+        "{} {:<22} dx = {:<8} {:>7} particles {:>9.2} s  error {:.4}  {}{}",
+        p.case,
+        p.variant,
+        p.dx_m,
+        p.particles,
+        p.wall_s,
+        p.error,
+        p.status,
+        if p.worker == "local" {
+            String::new()
+        } else {
+            format!("  (worker {})", p.worker)
+        }
+    )
+}
