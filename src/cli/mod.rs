@@ -1,0 +1,28 @@
+//! The subcommands of the `sphflume` binary, one module each: [`args`] says what each accepts, the module named
+//! after it runs it and returns the exit code. They are thin: the work is done by the library (`sphflume::run`,
+//! `record`, `bus`, `studies`), and only its printing and exit codes are here.
+
+/// `println!` that ignores a closed stdout (e.g. `sphflume check … | head -1`) instead of panicking.
+macro_rules! outln {
+    ($($t:tt)*) => {{
+        use std::io::Write;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
+pub mod args;
+pub mod bench;
+pub mod check;
+pub mod error;
+pub mod replay;
+pub mod run;
+pub mod schema;
+pub mod serve;
+pub mod stability;
+pub mod sweep;
+pub mod worker;
+
+/// The rayon pool of `--threads`, or the exit code of a bad value (its reason printed).
+pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, std::process::ExitCode> {
+    sphflume::run::thread_pool(threads).map_err(|e| error::fail(e, 2))
+}

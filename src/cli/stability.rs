@@ -1,0 +1,47 @@
+//! `sphflume stability`: the stability map (`sphflume::studies::stability`), a line per cell as it runs, then
+//! the chart at `--out` and its cells as JSON beside it.
+
+use super::args::StabilityArgs;
+use super::error::fail;
+use sphflume::studies::stability;
+use std::process::ExitCode;
+
+pub fn stability(a: StabilityArgs) -> ExitCode {
+    let StabilityArgs {
+        out,
+        threads,
+        scenes,
+        reference,
+    } = a;
+    let pool = match super::pool(threads) {
+        Ok(p) => p,
+        Err(code) => return code,
+    };
+    let r = pool.install(|| {
+        stability::map(&scenes, &reference, |c| {
+            outln!(
+                "{:<24} {:<8} {}",
+                c.axis,
+                c.setting,
+                serde_json::to_string(&c.outcome).expect("serialises")
+            )
+        })
+    });
+    let written = r.and_then(|cells| {
+        stability::chart(&cells, &out)?;
+        let json = out.with_extension("json");
+        sphflume::run::write_atomic(
+            &json,
+            &serde_json::to_vec_pretty(&cells).expect("serialises"),
+        )
+        .map_err(|e| e.to_string())?;
+        Ok(json)
+    });
+    match written {
+        Ok(json) => {
+            outln!("wrote {} and {}", out.display(), json.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(e, 2),
+    }
+}
