@@ -535,8 +535,9 @@ pub fn run_scene_controlled(
     Ok(RunEnd::Finished(summary))
 }
 
-/// A rayon pool of `threads` (all cores when `None`).
-pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, String> {
+/// The builder of a rayon pool of `threads` (all cores when `None`; 0 is refused): the one reading of
+/// `--threads`, for [`thread_pool`] and for a global pool (`sphflume serve`).
+pub fn thread_pool_builder(threads: Option<usize>) -> Result<rayon::ThreadPoolBuilder, String> {
     let mut b = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
         if n == 0 {
@@ -544,5 +545,12 @@ pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, String> 
         }
         b = b.num_threads(n);
     }
-    b.build().map_err(|e| e.to_string())
+    Ok(b)
+}
+
+/// A rayon pool of `threads` (all cores when `None`).
+pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, String> {
+    thread_pool_builder(threads)?
+        .build()
+        .map_err(|e| e.to_string())
 }

@@ -13,7 +13,10 @@ pub fn serve(a: ServeArgs) -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(e, 2),
     };
-    if let Err(e) = rayon_threads(a.threads) {
+    // The node steps on a thread of its own, whose rayon work runs in the global pool: size that one.
+    if let Err(e) = sphflume::run::thread_pool_builder(a.threads)
+        .and_then(|b| b.build_global().map_err(|e| e.to_string()))
+    {
         return fail(e, 2);
     }
     let mode = match a.mode.as_str() {
@@ -57,18 +60,6 @@ pub fn serve(a: ServeArgs) -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => fail(e, 3),
     }
-}
-
-#[cfg(feature = "bus")]
-fn rayon_threads(n: Option<usize>) -> Result<(), String> {
-    let mut b = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = n {
-        if n == 0 {
-            return Err("--threads must be at least 1".into());
-        }
-        b = b.num_threads(n);
-    }
-    b.build_global().map_err(|e| e.to_string())
 }
 
 #[cfg(not(feature = "bus"))]
