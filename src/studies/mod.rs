@@ -4,10 +4,12 @@
 //! - [`accuracy`]: a target error instead of a spacing, chosen from a sweep;
 //! - [`stability`]: where methods fail, mapped;
 //! - [`bench`]: the solver's throughput;
-//! - [`nnps_bench`]: the neighbour searches' time against N, with its chart (after the seed's Figure 2).
+//! - [`nnps_bench`]: the neighbour searches' time against N, with its chart (after the seed's Figure 2);
+//! - [`chart`]: the one log–log chart frame of `sweep` and `nnps_bench`.
 
 pub mod accuracy;
 pub mod bench;
+pub mod chart;
 pub mod nnps_bench;
 pub mod stability;
 pub mod sweep;

@@ -5,6 +5,7 @@
 //! `BENCHMARKS.md` with the command that made them.
 
 use crate::sph::nnps::{by_name, NeighbourList, NeighbourSearch, Points, METHODS};
+use crate::studies::chart::{curve, decades, loglog, Frame};
 use serde::Serialize;
 use std::path::Path;
 use std::time::Instant;
@@ -315,9 +316,6 @@ const COLOURS: &[(u8, u8, u8)] = &[
 ];
 
 /// Draw the curves as a log–log SVG chart (time of one search against N) at `out`.
-///
-/// plotters' SVG backend writes text as SVG `<text>` elements, so without its font features (no font files, no C
-/// dependencies) labels still render; only their layout is estimated.
 pub fn write_chart(curves: &[Curve], threads: usize, out: &Path) -> Result<(), String> {
     use plotters::prelude::*;
     let e = |e: &dyn std::fmt::Display| format!("chart: {e}");
@@ -328,75 +326,44 @@ pub fn write_chart(curves: &[Curve], threads: usize, out: &Path) -> Result<(), S
     if tmin > tmax {
         return Err("chart: no measurements".into());
     }
-    let (ylo, yhi) = (
-        10f64.powf(tmin.log10().floor()),
-        10f64.powf(tmax.log10().ceil()),
-    );
-    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|x| e(&x))?;
-    }
-    let root = SVGBackend::new(out, (900, 640)).into_drawing_area();
-    root.fill(&WHITE).map_err(|x| e(&x))?;
     let caption =
         format!("Time of one neighbour search, uniform layout, radius 2.6 dx ({threads} threads)");
-    let mut chart = ChartBuilder::on(&root)
-        .caption(caption, ("sans-serif", 20))
-        .margin(16)
-        .x_label_area_size(48)
-        .y_label_area_size(72)
-        .build_cartesian_2d((7e2f64..1.5e6f64).log_scale(), (ylo..yhi).log_scale())
-        .map_err(|x| e(&x))?;
-    chart
-        .configure_mesh()
-        .x_desc("N (particles)")
-        .y_desc("seconds per search")
-        .x_label_formatter(&|v| format!("{v:.0e}"))
-        .y_label_formatter(&|v| format!("{v:.0e}"))
-        .draw()
-        .map_err(|x| e(&x))?;
-    for (k, c) in curves.iter().enumerate() {
-        let (r, g, b) = COLOURS[k % COLOURS.len()];
-        let colour = RGBColor(r, g, b);
-        let pts: Vec<(f64, f64)> = c
-            .points
-            .iter()
-            .map(|p| (p.n as f64, p.seconds_per_search))
-            .collect();
-        let label = match c.slope_10k_1m {
-            Some(s) => format!("{} (slope {s:.2})", c.method),
-            None => c.method.clone(),
-        };
+    let frame = Frame {
+        caption: &caption,
+        caption_px: 20,
+        x: 7e2f64..1.5e6f64,
+        y: decades(tmin, tmax),
+        x_desc: "N (particles)",
+        y_desc: "seconds per search",
+        legend: SeriesLabelPosition::UpperLeft,
+    };
+    loglog(out, &frame, &e, |chart| {
+        for (k, c) in curves.iter().enumerate() {
+            let (r, g, b) = COLOURS[k % COLOURS.len()];
+            let pts: Vec<(f64, f64)> = c
+                .points
+                .iter()
+                .map(|p| (p.n as f64, p.seconds_per_search))
+                .collect();
+            let label = match c.slope_10k_1m {
+                Some(s) => format!("{} (slope {s:.2})", c.method),
+                None => c.method.clone(),
+            };
+            curve(chart, pts, RGBColor(r, g, b), 2, 3, label, &e)?;
+        }
+        // The seed's one published figure: 4.2 s for 205,000 particles on a 1.83 GHz PC.
+        let seed = RGBColor(120, 120, 120);
         chart
-            .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
+            .draw_series(std::iter::once(TriangleMarker::new(
+                (205_000.0, 4.2),
+                7,
+                seed.filled(),
+            )))
             .map_err(|x| e(&x))?
-            .label(label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-            });
-        chart
-            .draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))
-            .map_err(|x| e(&x))?;
-    }
-    // The seed's one published figure: 4.2 s for 205,000 particles on a 1.83 GHz PC.
-    let seed = RGBColor(120, 120, 120);
-    chart
-        .draw_series(std::iter::once(TriangleMarker::new(
-            (205_000.0, 4.2),
-            7,
-            seed.filled(),
-        )))
-        .map_err(|x| e(&x))?
-        .label("seed IOPS, 205,000 in 4.2 s (1.83 GHz PC)")
-        .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 5, seed.filled()));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|x| e(&x))?;
-    root.present().map_err(|x| e(&x))?;
-    Ok(())
+            .label("seed IOPS, 205,000 in 4.2 s (1.83 GHz PC)")
+            .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 5, seed.filled()));
+        Ok(())
+    })
 }
 
 #[cfg(test)]

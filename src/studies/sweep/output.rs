@@ -3,6 +3,7 @@
 use super::case::SweepCase;
 use super::point::{mark_pareto, Point};
 use super::variants::VARIANTS;
+use crate::studies::chart::{curve, decades, loglog, Frame};
 use std::path::{Path, PathBuf};
 
 /// `sweep.csv`: one row per point.
@@ -58,84 +59,49 @@ pub fn chart(points: &[Point], title: &str, out: &Path) -> Result<(), String> {
     let (e0, e1) = ok.iter().fold((f64::MAX, f64::MIN), |(a, b), p| {
         (a.min(p.error), b.max(p.error))
     });
-    let (w0, w1) = (
-        10f64.powf(w0.max(1e-3).log10().floor()),
-        10f64.powf(w1.max(1e-3).log10().ceil()),
-    );
-    let (e0, e1) = (
-        10f64.powf(e0.log10().floor()),
-        10f64.powf(e1.log10().ceil()),
-    );
-    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|x| e(&x))?;
-    }
-    let root = SVGBackend::new(out, (900, 640)).into_drawing_area();
-    root.fill(&WHITE).map_err(|x| e(&x))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 18))
-        .margin(16)
-        .x_label_area_size(48)
-        .y_label_area_size(72)
-        .build_cartesian_2d((w0..w1).log_scale(), (e0..e1).log_scale())
-        .map_err(|x| e(&x))?;
-    chart
-        .configure_mesh()
-        .x_desc("wall time (s)")
-        .y_desc("error (relative)")
-        .x_label_formatter(&|v| format!("{v:.0e}"))
-        .y_label_formatter(&|v| format!("{v:.0e}"))
-        .draw()
-        .map_err(|x| e(&x))?;
-    for (k, name) in VARIANTS.iter().enumerate() {
-        let mut pts: Vec<(f64, f64)> = ok
+    let frame = Frame {
+        caption: title,
+        caption_px: 18,
+        x: decades(w0.max(1e-3), w1.max(1e-3)),
+        y: decades(e0, e1),
+        x_desc: "wall time (s)",
+        y_desc: "error (relative)",
+        legend: SeriesLabelPosition::UpperRight,
+    };
+    loglog(out, &frame, &e, |chart| {
+        for (k, name) in VARIANTS.iter().enumerate() {
+            let mut pts: Vec<(f64, f64)> = ok
+                .iter()
+                .filter(|p| p.variant == *name)
+                .map(|p| (p.wall_s, p.error))
+                .collect();
+            if pts.is_empty() {
+                continue;
+            }
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let (r, g, b) = COLOURS[k % COLOURS.len()];
+            curve(chart, pts, RGBColor(r, g, b), 1, 4, *name, &e)?;
+        }
+        let mut front: Vec<(f64, f64)> = ok
             .iter()
-            .filter(|p| p.variant == *name)
+            .filter(|p| p.pareto)
             .map(|p| (p.wall_s, p.error))
             .collect();
-        if pts.is_empty() {
-            continue;
-        }
-        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let (r, g, b) = COLOURS[k % COLOURS.len()];
-        let colour = RGBColor(r, g, b);
+        front.sort_by(|a, b| a.0.total_cmp(&b.0));
         chart
-            .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(1)))
+            .draw_series(LineSeries::new(front.clone(), BLACK.stroke_width(2)))
             .map_err(|x| e(&x))?
-            .label(*name)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-            });
+            .label("Pareto front")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
         chart
-            .draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))
+            .draw_series(
+                front
+                    .iter()
+                    .map(|&p| Circle::new(p, 7, BLACK.stroke_width(1))),
+            )
             .map_err(|x| e(&x))?;
-    }
-    let mut front: Vec<(f64, f64)> = ok
-        .iter()
-        .filter(|p| p.pareto)
-        .map(|p| (p.wall_s, p.error))
-        .collect();
-    front.sort_by(|a, b| a.0.total_cmp(&b.0));
-    chart
-        .draw_series(LineSeries::new(front.clone(), BLACK.stroke_width(2)))
-        .map_err(|x| e(&x))?
-        .label("Pareto front")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
-    chart
-        .draw_series(
-            front
-                .iter()
-                .map(|&p| Circle::new(p, 7, BLACK.stroke_width(1))),
-        )
-        .map_err(|x| e(&x))?;
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|x| e(&x))?;
-    root.present().map_err(|x| e(&x))?;
-    Ok(())
+        Ok(())
+    })
 }
 
 /// Where a sweep writes: `DIR/sweep.csv`, `DIR/sweep.json`, `DIR/sweep.svg`.
