@@ -26,3 +26,17 @@ pub mod worker;
 pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, std::process::ExitCode> {
     sphflume::run::thread_pool(threads).map_err(|e| error::fail(e, 2))
 }
+
+/// `serve` and `worker` once started: wait for SIGINT or SIGTERM, then `stop` (exit code 3 if that fails).
+#[cfg(feature = "bus")]
+pub fn until_signal<E: std::fmt::Display>(
+    stop: impl FnOnce() -> Result<(), E>,
+) -> std::process::ExitCode {
+    if let Err(e) = sphflume::bus::wait_for_signal() {
+        eprintln!("error: {e}");
+    }
+    match stop() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => error::fail(e, 3),
+    }
+}

@@ -53,13 +53,7 @@ pub fn serve(a: ServeArgs) -> ExitCode {
             .map(|p| format!(", recording {}", p.display()))
             .unwrap_or_default()
     );
-    if let Err(e) = sphflume::bus::wait_for_signal() {
-        eprintln!("error: {e}");
-    }
-    match node.stop() {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => fail(e, 3),
-    }
+    super::until_signal(|| node.stop())
 }
 
 #[cfg(not(feature = "bus"))]

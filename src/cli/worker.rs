@@ -33,13 +33,7 @@ pub fn worker(a: WorkerArgs) -> ExitCode {
         listen.join(", "),
         id
     );
-    if let Err(e) = sphflume::bus::wait_for_signal() {
-        eprintln!("error: {e}");
-    }
-    match w.stop() {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => fail(e, 3),
-    }
+    super::until_signal(|| w.stop())
 }
 
 #[cfg(not(feature = "bus"))]
