@@ -4,7 +4,7 @@
 //! A worker declares the liveliness token `sphflume/@v1/worker/<id>` and the queryable
 //! `sphflume/@v1/worker/<id>/run`, which takes a [`WorkRequest`] (the scene as text, with the files it names, so
 //! that a worker needs no shared filesystem; only the reference data of the validation cases are the worker's
-//! own, `--reference`) and answers a [`WorkReply`]. A sweep point runs through [`crate::sweep::point_from_text`],
+//! own, `--reference`) and answers a [`WorkReply`]. A sweep point runs through [`crate::studies::sweep::point_from_text`],
 //! the code a local sweep runs, so its error, particle count and status are bit-identical to a local run (the
 //! core is deterministic at any thread count); only the wall time differs.
 //!

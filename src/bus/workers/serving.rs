@@ -3,7 +3,7 @@
 
 use crate::run::RunError;
 use crate::scene::Scene;
-use crate::sweep::{point_from_text, SweepCase};
+use crate::studies::sweep::{point_from_text, SweepCase};
 use crate::wire::{parse_work_request, PointResult, WorkReply, WorkRequest};
 use std::path::{Component, Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -105,7 +105,7 @@ impl Serving {
                 format!(
                     "point.case {:?}: known cases are {}",
                     spec.case,
-                    crate::sweep::CASES.join(", ")
+                    crate::studies::sweep::CASES.join(", ")
                 )
             })?;
             let p = self

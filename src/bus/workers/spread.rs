@@ -5,7 +5,7 @@ use super::client::{AskError, WorkerClient};
 use super::request::request;
 use crate::bus::config::NetOptions;
 use crate::bus::keys::WorkerKeys;
-use crate::sweep::{Local, Point, Runner, SweepArgs, SweepCase, VARIANTS};
+use crate::studies::sweep::{Local, Point, Runner, SweepArgs, SweepCase, VARIANTS};
 use crate::wire::{PointSpec, WorkReply};
 use std::collections::VecDeque;
 use std::sync::mpsc;
@@ -132,7 +132,7 @@ impl Runner for Spread {
                     Outcome::Failed(i, why) => {
                         note(&format!("{why}; running the point here"));
                         let (dx, v) = &jobs[i];
-                        match crate::sweep::run_point(case, &a.scenes_dir, &a.reference_dir, *dx, v)
+                        match crate::studies::sweep::run_point(case, &a.scenes_dir, &a.reference_dir, *dx, v)
                         {
                             Ok(p) => (i, p),
                             Err(e) => {
@@ -152,7 +152,7 @@ impl Runner for Spread {
         for (i, slot) in points.iter_mut().enumerate() {
             if slot.is_none() {
                 let (dx, v) = &jobs[i];
-                let p = crate::sweep::run_point(case, &a.scenes_dir, &a.reference_dir, *dx, v)?;
+                let p = crate::studies::sweep::run_point(case, &a.scenes_dir, &a.reference_dir, *dx, v)?;
                 done(&p);
                 *slot = Some(p);
             }
@@ -182,7 +182,7 @@ fn point_of(case: SweepCase, r: &WorkReply, dx: f64, variant: &str) -> Result<Po
             case.name()
         ));
     }
-    let scale = crate::accuracy::SCALES
+    let scale = crate::studies::accuracy::SCALES
         .iter()
         .find(|s| **s == p.scale)
         .copied()
