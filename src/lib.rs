@@ -11,6 +11,9 @@
 //! - [`studies`]: speed against accuracy over resolutions and methods (`sweep`), a target error instead of a
 //!   spacing (`accuracy`), where methods fail (`stability`), throughput (`bench`, `nnps_bench`), with their charts.
 
+// Unsafe code only where a module allows it and says why (the pair loop's AVX2 gather).
+#![deny(unsafe_code)]
+
 #[cfg(feature = "bus")]
 pub mod bus;
 pub mod cases;

@@ -1,5 +1,7 @@
 //! The `sphflume` command line: parse the arguments, then hand the subcommand to its module in [`cli`].
 
+#![deny(unsafe_code)]
+
 mod cli;
 
 use clap::Parser;
