@@ -121,7 +121,8 @@ fn unknown_method(method: &str) -> String {
     format!("unknown method '{method}' (valid: {})", METHODS.join(", "))
 }
 
-/// Time `repeats` searches (at least one) after a warm-up; returns (median seconds, pairs, warm-up seconds).
+/// Time searches after an untimed warm-up, as many as `repeats` says given the warm-up's seconds (at least one);
+/// returns (median seconds, pairs).
 fn time_searches(
     search: &mut dyn NeighbourSearch,
     x: &[f64],
