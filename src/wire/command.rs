@@ -1,7 +1,7 @@
 //! What comes in on `paddle/cmd`: the command message, its parser with its size limit, and the record of a
 //! command refused before it reached the component.
 
-use super::tags::{PaddleCmdSchema, RejectedSchema};
+use super::tags::{parse_bounded, PaddleCmdSchema, RejectedSchema};
 use crate::sph::PaddleCommand;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -44,14 +44,7 @@ pub const MAX_COMMAND_BYTES: usize = 4096;
 
 /// Parse a `paddle/cmd` payload, or say why it is malformed (the reason names the schema and what is wrong).
 pub fn parse_command(payload: &[u8]) -> Result<PaddleCmdMsg, String> {
-    if payload.len() > MAX_COMMAND_BYTES {
-        return Err(format!(
-            "{}: payload of {} bytes is over the {MAX_COMMAND_BYTES}-byte limit",
-            PaddleCmdSchema::NAME,
-            payload.len()
-        ));
-    }
-    serde_json::from_slice(payload).map_err(|e| format!("{}: {e}", PaddleCmdSchema::NAME))
+    parse_bounded(payload, MAX_COMMAND_BYTES, PaddleCmdSchema::NAME)
 }
 
 /// Recorded (`paddle/cmd/rejected`): a command refused before it reached the component (e.g. malformed JSON).

@@ -1,6 +1,8 @@
-//! The schema tags: the `schema` field every message carries, whose only value is its schema name and version.
+//! The schema tags: the `schema` field every message carries, whose only value is its schema name and version;
+//! and the parsing of an inbound payload, bounded in size, with errors that name the schema.
 
 use schemars::JsonSchema;
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 /// A one-value enum whose only value is the schema name: serde refuses any other, schemars writes it as the only
@@ -32,3 +34,19 @@ schema_tag!(RejectedSchema, "sphflume.rejected.v1");
 schema_tag!(ControlEventSchema, "sphflume.control_event.v1");
 schema_tag!(WorkRequestSchema, "sphflume.work_request.v1");
 schema_tag!(WorkReplySchema, "sphflume.work_reply.v1");
+
+/// Parse a payload of at most `max` bytes (anything longer is malformed before it is parsed), or say why it is
+/// malformed: the reason names `schema` and what is wrong.
+pub(super) fn parse_bounded<T: DeserializeOwned>(
+    payload: &[u8],
+    max: usize,
+    schema: &str,
+) -> Result<T, String> {
+    if payload.len() > max {
+        return Err(format!(
+            "{schema}: payload of {} bytes is over the {max}-byte limit",
+            payload.len()
+        ));
+    }
+    serde_json::from_slice(payload).map_err(|e| format!("{schema}: {e}"))
+}

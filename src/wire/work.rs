@@ -1,7 +1,7 @@
 //! What a sweep worker takes and answers: the `worker/<id>/run` request (the scene as text, or one sweep point),
 //! its parser with its size limit, and the reply.
 
-use super::tags::{WorkReplySchema, WorkRequestSchema};
+use super::tags::{parse_bounded, WorkReplySchema, WorkRequestSchema};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -99,12 +99,5 @@ pub struct WorkReply {
 
 /// Parse a `worker/<id>/run` payload, or say why it is malformed.
 pub fn parse_work_request(payload: &[u8]) -> Result<WorkRequest, String> {
-    if payload.len() > MAX_WORK_REQUEST_BYTES {
-        return Err(format!(
-            "{}: payload of {} bytes is over the {MAX_WORK_REQUEST_BYTES}-byte limit",
-            WorkRequestSchema::NAME,
-            payload.len()
-        ));
-    }
-    serde_json::from_slice(payload).map_err(|e| format!("{}: {e}", WorkRequestSchema::NAME))
+    parse_bounded(payload, MAX_WORK_REQUEST_BYTES, WorkRequestSchema::NAME)
 }
