@@ -5,8 +5,11 @@ use super::theory::{dispersion_k, transfer_height_over_stroke, PaddleType};
 use super::{smoothstep, PaddleDrive, PaddleState};
 use crate::sph::rng::SplitMix64;
 use serde::{Deserialize, Serialize};
+// Doc links only: these doc comments are also the scene schema's descriptions, which keep the short link text.
+#[cfg(doc)]
+use super::PaddleMotion;
 
-/// One cycle of an [`PaddleMotion::IrregularCycles`](super::PaddleMotion::IrregularCycles) signal.
+/// One cycle of an [`PaddleMotion::IrregularCycles`] signal.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct WaveCycle {
@@ -46,7 +49,7 @@ pub enum SeaSpectrum {
 }
 
 /// The seed's irregular signal: cycles joined by tanh blending (eqs. 1.13–1.16), see
-/// [`PaddleMotion::IrregularCycles`](super::PaddleMotion::IrregularCycles).
+/// [`PaddleMotion::IrregularCycles`].
 #[derive(Clone, Debug)]
 pub struct Cycles {
     /// (start time, amplitude, ω) per cycle, and the end of the last.

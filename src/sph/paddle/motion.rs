@@ -8,6 +8,9 @@ use super::solitary::Goring;
 use super::theory::PaddleType;
 use super::{PaddleDrive, Still};
 use serde::{Deserialize, Serialize};
+// Doc links only: these doc comments are also the scene schema's descriptions, which keep the short link text.
+#[cfg(doc)]
+use super::command::CommandDrive;
 
 /// Paddle motions, as a scene names them. Every one is C¹ from rest at t = 0; X is the displacement at the still
 /// water level (for a flap, the hinge is at the bed and lower particles move proportionally less).
@@ -104,8 +107,7 @@ pub enum PaddleMotion {
         samples: Vec<[f64; 3]>,
     },
     /// External commands (t, x, u) from a controller over the bus, the FMU's inputs or a replayed log, joined into
-    /// C¹ motion as [`CommandDrive`](super::CommandDrive) documents. Commands outside the limits are rejected
-    /// with a reason.
+    /// C¹ motion as [`CommandDrive`] documents. Commands outside the limits are rejected with a reason.
     External {
         /// Largest |X| (m). Default: the most the tank allows both ways (room behind the paddle, and ahead of it).
         #[serde(default)]
