@@ -22,3 +22,6 @@ fi
 .venv/bin/pip install --quiet --disable-pip-version-check -r requirements-test.txt
 SPHFLUME_BIN="$PWD/target/debug/sphflume" SPHFLUME_FMU_DIR="$PWD/target/fmu" \
   .venv/bin/python -m pytest -q tests/python
+
+echo "== A copy of the repository alone (scripts/clone_check.sh)"
+bash scripts/clone_check.sh

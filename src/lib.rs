@@ -19,6 +19,7 @@ pub mod bus;
 pub mod cases;
 pub mod cosim;
 pub mod fuzzing;
+pub mod plot;
 pub mod record;
 pub mod run;
 pub mod scene;

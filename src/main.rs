@@ -21,5 +21,6 @@ fn main() -> ExitCode {
         Command::Bench(BenchCommand::Sph(a)) => cli::bench::sph(a),
         Command::Bench(BenchCommand::Nnps(a)) => cli::bench::nnps(a),
         Command::Chart(ChartCommand::Nnps(a)) => cli::bench::chart_nnps(a),
+        Command::Plot(a) => cli::plot::plot(a),
     }
 }

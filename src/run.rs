@@ -58,6 +58,10 @@ pub struct ProbeInfo {
 #[derive(Debug, Serialize)]
 pub struct Summary {
     pub scene: PathBuf,
+    /// `cosim::scene_fingerprint` in hex: the same physics, geometry, paddle and probes give the same value.
+    pub scene_fingerprint: String,
+    /// The sphflume version that ran it.
+    pub version: &'static str,
     pub particles: usize,
     /// Fluid particles at the end: the scene's less those lost.
     pub fluid_particles: usize,
@@ -493,6 +497,8 @@ pub fn run_scene_controlled(
     let p = &scene.params;
     let summary = Summary {
         scene: scene.source.clone(),
+        scene_fingerprint: format!("{:016x}", crate::cosim::scene_fingerprint(scene)),
+        version: env!("CARGO_PKG_VERSION"),
         particles: ps.len(),
         fluid_particles: ps.n_fluid(),
         lost_fluid_particles: flume.lost_particles(),
@@ -526,7 +532,7 @@ pub fn run_scene_controlled(
                 ProbeInfo {
                     name: p.name.clone(),
                     kind: p.kind.name(),
-                    unit: p.kind.unit().symbol(),
+                    unit: p.unit().symbol(),
                     x,
                     y,
                 }

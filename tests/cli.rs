@@ -90,7 +90,40 @@ fn run_writes_series_and_summary() {
     assert_eq!(s["sim_time_s"], 0.02);
     assert_eq!(s["probes"][0]["name"], "front");
     assert_eq!(s["probes"][0]["kind"], "surge_front");
+    assert_eq!(s["probes"][2]["unit"], "Pa");
+    assert_eq!(s["version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(s["scene_fingerprint"].as_str().map(str::len), Some(16));
     assert!(!out.join("series.csv.partial").exists());
+    // The charts and the laboratory curve the scene names beside its front.
+    assert!(stdout.contains("charts: "), "{stdout}");
+    for chart in ["surge_front", "column_height", "pressure", "wall_force"] {
+        for ext in ["svg", "png"] {
+            let f = out.join(format!("plots/{chart}.{ext}"));
+            assert!(
+                std::fs::metadata(&f)
+                    .map(|m| m.len() > 1000)
+                    .unwrap_or(false),
+                "{f:?}"
+            );
+        }
+    }
+    let lab = std::fs::read_to_string(out.join("reference/front.csv")).unwrap();
+    assert!(
+        lab.contains("Martin & Moyce (1952), n² = 2") && lab.contains("t_s,value_m"),
+        "{lab}"
+    );
+    // `plot` redraws them from the directory alone; a directory that is not a run is refused naming the file.
+    let o = run(&[
+        "plot",
+        out.to_str().unwrap(),
+        "--out",
+        out.join("again").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("again/surge_front.svg").exists());
+    let o = run(&["plot", out.join("again").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("summary.json"));
 }
 
 #[test]
@@ -297,7 +330,20 @@ fn help_explains_the_commands() {
     }
     let o = run(&["check", &seed_scene()]);
     assert!(o.status.success());
-    assert!(String::from_utf8_lossy(&o.stdout).contains("valid"));
+    // In the scene's words and units: no float noise, no Rust debug structures.
+    let c = String::from_utf8_lossy(&o.stdout);
+    for words in [
+        "valid",
+        "h = 0.006 m (1.2 dx)",
+        "walls: mirror_particles, layers = 3",
+        "probe front: surge_front (m)",
+        "reference beside front: Martin & Moyce (1952), n² = 2",
+    ] {
+        assert!(c.contains(words), "check lacks {words:?}:\n{c}");
+    }
+    assert!(!c.contains('{') && !c.contains("00000000"), "{c}");
+    let o = run(&["plot", "--help"]);
+    assert!(o.status.success() && String::from_utf8_lossy(&o.stdout).contains("DIR/plots"));
 }
 
 #[test]

@@ -40,16 +40,55 @@ fn assert_met(missed: Vec<String>) {
     assert!(missed.is_empty(), "missed: {}", missed.join("; "));
 }
 
+/// Martin & Moyce on their clock: the apparatus's one gate delay (`cases::MARTIN_MOYCE_GATE_DELAY_S`), not a
+/// per-run fit. The run's own best delay is printed beside it; at an end of its range it is a miss.
 fn dam_break(scene: &str, label: &str) {
     let r =
         cases::dam_break(&shipped(scene, &[]), reference_dir()).unwrap_or_else(|e| panic!("{e}"));
     println!(
-        "{label}: surge-front RMS error {:.2} % with gate shift ΔT = {:.2} ({:.2} % unshifted)",
+        "{label}: surge-front RMS error {:.2} % unshifted, {:.2} % with the gate delay {:.1} ms (ΔT = {:.3}); \
+         this run's own best delay {:.1} ms gives {:.2} %",
+        100.0 * r.unshifted,
         100.0 * r.error,
+        1e3 * cases::MARTIN_MOYCE_GATE_DELAY_S,
         r.shift,
-        100.0 * r.unshifted
+        1e3 * r.best_delay_s,
+        100.0 * r.best_error
     );
-    assert!(r.error <= 0.05, "RMS error {:.2} % > 5 %", 100.0 * r.error);
+    let column: Vec<String> = [0.5, 1.0, 1.5, 2.0, 2.5, 3.0]
+        .iter()
+        .map(|&t| {
+            format!(
+                "T {t}: {:.3}",
+                cases::analysis::interp(&r.column, t - r.shift)
+            )
+        })
+        .collect();
+    println!(
+        "{label}: column height at the back wall over h0 on the same clock (no laboratory data to compare): {}",
+        column.join(", ")
+    );
+    let mut missed = vec![];
+    if r.error > 0.05 {
+        missed.push(format!("RMS error {:.2} % > 5 %", 100.0 * r.error));
+    }
+    if r.best_at_edge() {
+        missed.push(format!(
+            "the run's own best delay {:.1} ms is at an end of [0, {:.0}] ms",
+            1e3 * r.best_delay_s,
+            1e3 * cases::GATE_DELAY_RANGE_S
+        ));
+    }
+    // The apparatus's delay was fitted once on the shipped scenes; a run whose own best is far from it says
+    // the methods changed under the constant.
+    if (r.best_delay_s - cases::MARTIN_MOYCE_GATE_DELAY_S).abs() > 0.003 {
+        missed.push(format!(
+            "the run's own best delay {:.1} ms is more than 3 ms from the apparatus's {:.1} ms",
+            1e3 * r.best_delay_s,
+            1e3 * cases::MARTIN_MOYCE_GATE_DELAY_S
+        ));
+    }
+    assert_met(missed);
 }
 
 #[test]

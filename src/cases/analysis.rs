@@ -189,15 +189,14 @@ pub fn front_rms_error(sim: &[(f64, f64)], exp: &[(f64, f64)], shift: f64) -> f6
     (e.iter().map(|x| x * x).sum::<f64>() / e.len() as f64).sqrt()
 }
 
-/// The gate shift in [0, 0.2] (steps of 0.01) that fits best: (shift, error there, error unshifted).
-pub fn best_gate_shift(sim: &[(f64, f64)], exp: &[(f64, f64)]) -> (f64, f64, f64) {
-    let unshifted = front_rms_error(sim, exp, 0.0);
-    let (s, e) = (0..=20)
-        .map(|k| k as f64 * 0.01)
+/// The gate shift in `[0, max]` (41 steps) that fits best: (shift, error there). Used to say whether a chosen
+/// shift agrees with the run; the comparison itself takes the laboratory's shift, not this one.
+pub fn best_gate_shift(sim: &[(f64, f64)], exp: &[(f64, f64)], max: f64) -> (f64, f64) {
+    (0..=40)
+        .map(|k| k as f64 * max / 40.0)
         .map(|s| (s, front_rms_error(sim, exp, s)))
         .min_by(|a, b| a.1.total_cmp(&b.1))
-        .expect("21 shifts");
-    (s, e, unshifted)
+        .expect("41 shifts")
 }
 
 #[cfg(test)]

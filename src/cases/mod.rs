@@ -7,6 +7,7 @@
 
 pub mod analysis;
 mod beach;
+mod curves;
 mod dam_break;
 mod measure;
 mod regular;
@@ -16,7 +17,11 @@ mod solitary;
 mod wall_pressure;
 
 pub use beach::{beach, Beach};
-pub use dam_break::{dam_break, dam_break_sampled, martin_moyce, DamBreak};
+pub use curves::{reference_curves, ScaledCurve};
+pub use dam_break::{
+    dam_break, dam_break_sampled, martin_moyce, DamBreak, GATE_DELAY_RANGE_S, MARTIN_MOYCE_A_M,
+    MARTIN_MOYCE_GATE_DELAY_S,
+};
 pub use measure::{reference, sample, sample_with, CaseError, EMBEDDED};
 pub use regular::{regular, Regular};
 pub use runup::{max_runup, su_mirie};

@@ -55,6 +55,19 @@ pub enum Command {
     /// Draw charts (SVG).
     #[command(subcommand)]
     Chart(ChartCommand),
+    /// Draw a run directory's probes against time, one chart per probe kind (the gauges' η, the loads, run-up,
+    /// fronts), as DIR/plots/KIND.svg and .png, with the published curves the scene names in [[references]]
+    /// (DIR/reference/, written by `run`) beside their probes. `run` does this at its end unless --no-plot.
+    Plot(PlotArgs),
+}
+
+#[derive(clap::Args)]
+pub struct PlotArgs {
+    /// A run directory: summary.json and series.csv, as `sphflume run --out DIR` writes them.
+    pub dir: PathBuf,
+    /// Where the charts go (default: DIR/plots).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 // The option structs carry no doc comment of their own: the variant's above is the subcommand's help.
@@ -76,6 +89,9 @@ pub struct RunArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Do not draw DIR/plots/ at the end (`sphflume plot DIR` draws them later).
+    #[arg(long)]
+    pub no_plot: bool,
     /// Also record outputs and status (and particles with --record-particles) to this MCAP file.
     #[arg(long, value_name = "FILE.mcap")]
     pub record: Option<PathBuf>,
@@ -200,12 +216,16 @@ pub struct SweepArgs {
     pub variants: Option<Vec<String>>,
     #[arg(long, default_value = "out/sweep")]
     pub out: PathBuf,
+    /// No progress line (each point is still printed as it finishes).
+    #[arg(long)]
+    pub quiet: bool,
     /// Worker threads per run (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Where the shipped scenes are.
-    #[arg(long, default_value = "examples/scenes")]
-    pub scenes: PathBuf,
+    /// A directory laid out as examples/scenes/ to read the case's scene from (default: the shipped scenes,
+    /// built into sphflume, so the sweep runs from any directory).
+    #[arg(long, value_name = "DIR")]
+    pub scenes: Option<PathBuf>,
     /// A directory to read the reference data from, laid out as the repository's data/reference/ (default: the
     /// copy built into sphflume).
     #[arg(long)]
@@ -250,13 +270,21 @@ pub struct WorkerArgs {
 
 #[derive(clap::Args)]
 pub struct StabilityArgs {
+    /// The chart (SVG); its cells go beside it as JSON.
     #[arg(long, default_value = "docs/stability_map.svg")]
     pub out: PathBuf,
+    /// No progress line (each cell is still printed as it finishes).
+    #[arg(long)]
+    pub quiet: bool,
+    /// Worker threads per run (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
-    #[arg(long, default_value = "examples/scenes")]
-    pub scenes: PathBuf,
-    #[arg(long)]
+    /// A directory laid out as examples/scenes/ to read the scenes from (default: the shipped scenes, built
+    /// into sphflume).
+    #[arg(long, value_name = "DIR")]
+    pub scenes: Option<PathBuf>,
+    /// A directory laid out as data/reference/ (default: the copy built into sphflume).
+    #[arg(long, value_name = "DIR")]
     pub reference: Option<PathBuf>,
 }
 
@@ -270,9 +298,9 @@ pub enum BenchCommand {
 
 #[derive(clap::Args)]
 pub struct BenchSphArgs {
-    /// Scene to rescale (default: the seed's dam break).
-    #[arg(long, default_value = "examples/scenes/dam_break_zheng2012.toml")]
-    pub scene: PathBuf,
+    /// Scene to rescale (default: the seed's dam break, examples/scenes/dam_break_zheng2012.toml, built in).
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
     /// Particle counts (fluid plus boundary), comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "2000,20000,200000")]
     pub particles: Vec<usize>,

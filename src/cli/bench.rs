@@ -3,13 +3,17 @@
 
 use super::args::{BenchNnpsArgs, BenchSphArgs, ChartNnpsArgs};
 use super::error::fail;
-use sphflume::scene::Scene;
+use sphflume::scene::{Scene, ShippedScenes};
 use sphflume::studies::{bench, nnps_bench};
 use std::process::ExitCode;
 
 /// `bench sph`: a row per (particle count, thread count).
 pub fn sph(a: BenchSphArgs) -> ExitCode {
-    let scene = match Scene::load(&a.scene, &a.set) {
+    let scene = match &a.scene {
+        Some(path) => Scene::load(path, &a.set),
+        None => ShippedScenes::default().load("dam_break_zheng2012.toml", &a.set),
+    };
+    let scene = match scene {
         Ok(s) => s,
         Err(e) => return fail(e, 2),
     };

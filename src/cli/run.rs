@@ -12,6 +12,7 @@ pub fn run(a: RunArgs) -> ExitCode {
         threads,
         mut set,
         quiet,
+        no_plot,
         record,
         record_particles,
         target_error,
@@ -40,6 +41,16 @@ pub fn run(a: RunArgs) -> ExitCode {
                 Ok(s) => s,
                 Err(e) => return fail(e, 2),
             }
+        }
+    };
+    // The published curves the scene draws beside its probes: refused before the run if they cannot be made.
+    let curves = match sphflume::cases::reference_curves(&scene, None) {
+        Ok(c) => c,
+        Err(e) => {
+            return fail(
+                format_args!("{}: references: {e}", scene.source.display()),
+                2,
+            )
         }
     };
     let resume = match resume {
@@ -116,6 +127,30 @@ pub fn run(a: RunArgs) -> ExitCode {
             }
             outln!("results: {}", out.join("series.csv").display());
             outln!("summary: {}", out.join("summary.json").display());
+            let units = scene
+                .probes
+                .iter()
+                .map(|p| (p.name.clone(), p.unit().symbol().to_string()))
+                .collect();
+            let drawn = sphflume::plot::write_references(&out, &curves, &units).and_then(|()| {
+                if no_plot {
+                    Ok(vec![])
+                } else {
+                    sphflume::plot::plot_run_dir(&out, None)
+                }
+            });
+            match drawn {
+                Ok(files) if !files.is_empty() => {
+                    outln!(
+                        "charts: {} ({} files)",
+                        out.join("plots").display(),
+                        files.len()
+                    )
+                }
+                Ok(_) => {}
+                // The results are written; a chart that cannot be is said, not a failed run.
+                Err(e) => eprintln!("warning: no charts: {e}"),
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

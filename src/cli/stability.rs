@@ -9,6 +9,7 @@ use std::process::ExitCode;
 pub fn stability(a: StabilityArgs) -> ExitCode {
     let StabilityArgs {
         out,
+        quiet,
         threads,
         scenes,
         reference,
@@ -17,16 +18,22 @@ pub fn stability(a: StabilityArgs) -> ExitCode {
         Ok(p) => p,
         Err(code) => return code,
     };
+    let progress = super::Progress::new(quiet, "stability map");
     let r = pool.install(|| {
-        stability::map(&scenes, reference.as_deref(), |c| {
-            outln!(
-                "{:<24} {:<8} {}",
-                c.axis,
-                c.setting,
-                serde_json::to_string(&c.outcome).expect("serialises")
-            )
-        })
+        stability::map(
+            &sphflume::scene::ShippedScenes::new(scenes),
+            reference.as_deref(),
+            |c| {
+                progress.line(&format!(
+                    "{:<24} {:<8} {}",
+                    c.axis,
+                    c.setting,
+                    serde_json::to_string(&c.outcome).expect("serialises")
+                ))
+            },
+        )
     });
+    progress.finish();
     let written = r.and_then(|cells| {
         stability::chart(&cells, &out)?;
         let json = out.with_extension("json");

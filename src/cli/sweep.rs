@@ -12,6 +12,7 @@ pub fn sweep(a: SweepArgs) -> ExitCode {
         dx,
         variants,
         out,
+        quiet,
         threads,
         scenes,
         reference,
@@ -37,12 +38,15 @@ pub fn sweep(a: SweepArgs) -> ExitCode {
         dx,
         variants,
         out,
-        scenes_dir: scenes,
+        scenes: sphflume::scene::ShippedScenes::new(scenes),
         reference_dir: reference,
     };
-    match pool.install(|| {
-        sphflume::studies::sweep::sweep_cli_with(&args, runner.as_mut(), |l| outln!("{l}"))
-    }) {
+    let progress = super::Progress::new(quiet, "sweep");
+    let r = pool.install(|| {
+        sphflume::studies::sweep::sweep_cli_with(&args, runner.as_mut(), |l| progress.line(l))
+    });
+    progress.finish();
+    match r {
         Ok(_) => ExitCode::SUCCESS,
         Err(e) => fail(e, 2),
     }

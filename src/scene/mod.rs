@@ -9,14 +9,16 @@
 mod error;
 mod overrides;
 mod schema;
+mod shipped;
 mod validate;
 
 pub use error::SceneError;
 pub use schema::{
-    schema_json, BeachSpec, FluidSpec, PaddleKindSpec, PaddleSpec, ProbeSpec, RunSpec, SceneFile,
-    SphSpec, SpongeSpec, TankSpec,
+    schema_json, BeachSpec, FluidSpec, PaddleKindSpec, PaddleSpec, ProbeSpec, ReferenceSpec,
+    RunSpec, SceneFile, SphSpec, SpongeSpec, TankSpec,
 };
-pub use validate::{Scene, MAX_PARTICLES};
+pub use shipped::{ShippedScenes, SHIPPED};
+pub use validate::{ReferenceCurve, Scene, MAX_PARTICLES};
 
 use overrides::apply_override;
 use serde::Deserialize;

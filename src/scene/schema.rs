@@ -13,6 +13,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SceneFile {
+    /// The JSON Schema this file follows (for editors; ignored). TOML scenes say it in a `#:schema` comment.
+    #[serde(default, rename = "$schema")]
+    pub schema: Option<String>,
     /// Free text describing the case.
     #[serde(default)]
     pub description: String,
@@ -37,6 +40,24 @@ pub struct SceneFile {
     /// What to record. Each probe becomes a column of `series.csv`, headed by its name.
     #[serde(default)]
     pub probes: Vec<ProbeSpec>,
+    /// Published curves to draw beside probes (`sphflume run` writes them to `DIR/reference/`, `sphflume plot`
+    /// draws them). None by default.
+    #[serde(default)]
+    pub references: Vec<ReferenceSpec>,
+}
+
+/// A laboratory curve or theory from `data/reference/` (built into sphflume), scaled to the scene and drawn
+/// beside one probe.
+#[derive(Clone, Debug, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceSpec {
+    /// The probe's `name`.
+    pub probe: String,
+    /// The file under `data/reference/`: `wall_pressure/buchner2002_P1.csv` or `_P2.csv` (a `pressure` probe;
+    /// scaled by the first fluid block's height H), `dam_break/martin_moyce_1952_n1_front.csv` or `_n2_front.csv`
+    /// (a `surge_front` probe; scaled by the first block's width, on the simulated clock after the laboratory
+    /// gate's delay).
+    pub file: String,
 }
 
 /// Run length and output.

@@ -38,6 +38,40 @@ fn shipped_scenes_validate_and_name_the_probes() {
     assert_eq!(seed.geometry.fluid[0].height_m, 0.2);
 }
 
+/// The built-in copy lists every shipped scene, and a name it lacks is refused naming it.
+#[test]
+fn every_shipped_scene_is_built_in() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes");
+    let mut on_disk: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".toml"))
+        .collect();
+    on_disk.sort();
+    let built_in: Vec<&str> = SHIPPED.iter().map(|(n, _)| *n).collect();
+    assert_eq!(on_disk, built_in);
+    let built = ShippedScenes::default();
+    let from_dir = ShippedScenes::new(Some(dir));
+    let (a, b) = (
+        built.read("dam_break_zheng2012.toml").unwrap(),
+        from_dir.read("dam_break_zheng2012.toml").unwrap(),
+    );
+    assert_eq!(a.1, b.1);
+    let e = built.load("no_such.toml", &[]).unwrap_err().to_string();
+    assert!(
+        e.contains("no_such.toml") && e.contains("not a scene built into"),
+        "{e}"
+    );
+}
+
+/// A JSON scene may name its schema for editors (`$schema`); it is ignored.
+#[test]
+fn a_json_scene_may_name_its_schema() {
+    let json = r#"{"$schema": "../../schemas/scene.schema.json", "run": {"end_time_s": 0.1},
+        "tank": {"length_m": 0.5, "height_m": 0.3}, "fluid": [{"width_m": 0.1, "height_m": 0.2}]}"#;
+    Scene::from_text(Path::new("s.json"), json, &[]).unwrap_or_else(|e| panic!("{e}"));
+}
+
 fn minimal() -> String {
     "[run]\nend_time_s = 0.1\n[tank]\nlength_m = 0.5\nheight_m = 0.3\n[[fluid]]\nwidth_m = 0.1\nheight_m = 0.2\n".into()
 }
@@ -67,6 +101,9 @@ fn bad_scenes_are_rejected_naming_file_field_and_reason() {
         (m.clone() + "[[probes]]\nname = \"p\"\nkind = \"pressure\"\nx_m = 9\ny_m = 0\n", vec![], "probes[0].x_m"),
         (m.replace("[[fluid]]\nwidth_m = 0.1\nheight_m = 0.2\n", ""), vec![], "fluid"),
         (m.clone() + "bogus = 1\n", vec![], "bogus"),
+        (m.clone() + "[[probes]]\nname = \"f\"\nkind = \"surge_front\"\n[[references]]\nprobe = \"g\"\nfile = \"wall_pressure/buchner2002_P1.csv\"\n", vec![], "references[0].probe"),
+        (m.clone() + "[[probes]]\nname = \"f\"\nkind = \"surge_front\"\n[[references]]\nprobe = \"f\"\nfile = \"mine.csv\"\n", vec![], "references[0].file"),
+        (m.clone() + "[[probes]]\nname = \"f\"\nkind = \"surge_front\"\n[[references]]\nprobe = \"f\"\nfile = \"wall_pressure/buchner2002_P1.csv\"\n", vec![], "drawn beside a `pressure` probe"),
         (m.replace("end_time_s = 0.1", "end_time_s = \"soon\""), vec![], "end_time_s"),
         (m.clone(), vec!["sph.kernel=\"gaussian\""], "gaussian"),
         (m.clone(), vec!["nodot"], "key.path=value"),

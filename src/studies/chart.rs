@@ -2,14 +2,29 @@
 //! neighbour-search chart (time of one search against N) read alike: a 900 × 640 SVG with a caption, both axes
 //! labelled in decades, the caller's curves, and a legend.
 //!
-//! plotters' SVG backend writes text as SVG `<text>` elements, so without its font features (no font files, no C
-//! dependencies) labels still render; only their layout is estimated.
+//! plotters' SVG backend writes text as SVG `<text>` elements, laid out with the font of [`register_font`].
 
 use plotters::coord::cartesian::Cartesian2d;
 use plotters::prelude::*;
 use std::fmt::Display;
 use std::ops::Range;
 use std::path::Path;
+
+/// Register DejaVu Sans (from the `dejavu` crate: the font's bytes, under its free licence) as `sans-serif`, once.
+/// plotters lays text out with it in every backend: the PNG backend draws its glyphs, the SVG backend measures
+/// them. No system fonts or C libraries are involved. Every chart calls this before drawing.
+pub fn register_font() {
+    static FONT: std::sync::Once = std::sync::Once::new();
+    FONT.call_once(|| {
+        // The bytes are a valid font built into the binary: registration cannot fail for want of a file, and a
+        // failure would show as the chart's own font error.
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
+    });
+}
 
 /// The plotting area the curves are drawn on: log x against log y.
 pub type LogLog<'a, 'b> =
@@ -44,6 +59,7 @@ pub fn loglog(
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|x| err(&x))?;
     }
+    register_font();
     let root = SVGBackend::new(out, (900, 640)).into_drawing_area();
     root.fill(&WHITE).map_err(|x| err(&x))?;
     let mut chart = ChartBuilder::on(&root)
@@ -57,8 +73,11 @@ pub fn loglog(
         .configure_mesh()
         .x_desc(frame.x_desc)
         .y_desc(frame.y_desc)
-        .x_label_formatter(&|v| format!("{v:.0e}"))
-        .y_label_formatter(&|v| format!("{v:.0e}"))
+        // Enough labels that a range within one or two decades still gets several (1, 2, 5 of each decade).
+        .x_labels(12)
+        .y_labels(12)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
         .draw()
         .map_err(|x| err(&x))?;
     curves(&mut chart)?;
@@ -71,6 +90,22 @@ pub fn loglog(
         .map_err(|x| err(&x))?;
     root.present().map_err(|x| err(&x))?;
     Ok(())
+}
+
+/// A log axis's tick label to two significant digits, plain between 0.001 and 10⁵ (`0.02`, `150`), else in
+/// exponent form (`2e-5`): `{:.0e}` alone printed 95 and 100 both as `1e2`.
+pub fn tick(v: &f64) -> String {
+    let a = v.abs();
+    if !(1e-3..1e5).contains(&a) {
+        return format!("{v:.1e}").replace(".0e", "e");
+    }
+    let decimals = (1 - a.log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
 }
 
 /// One labelled curve: `pts` joined by a line `width` px wide, a dot of `radius` px at each, and its legend
@@ -93,4 +128,21 @@ pub fn curve(
         .draw_series(pts.iter().map(|&p| Circle::new(p, radius, colour.filled())))
         .map_err(|x| err(&x))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tick;
+
+    #[test]
+    fn ticks_are_short_and_distinct() {
+        let labels: Vec<String> = [0.02, 0.05, 0.15, 1.0, 95.0, 100.0, 2e-5, 3e6]
+            .iter()
+            .map(tick)
+            .collect();
+        assert_eq!(
+            labels,
+            ["0.02", "0.05", "0.15", "1", "95", "100", "2e-5", "3e6"]
+        );
+    }
 }

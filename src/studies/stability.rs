@@ -9,7 +9,7 @@
 //! largest 5 ms jump against its range); and long runs of still water with either kernel (the largest particle
 //! displacement in the second before t, against 0.1 dx).
 
-use crate::scene::Scene;
+use crate::scene::{Scene, ShippedScenes};
 use crate::sph::Integrator;
 use crate::sph::SimError;
 use serde::Serialize;
@@ -44,15 +44,16 @@ pub struct Cell {
 }
 
 /// A dam break (the seed's n² = 2 column at dx = 0.01 m) with `sets`, sampled every 0.01 s to T = 3.4; its
-/// surge-front error against Martin & Moyce (best gate shift), or the failure.
+/// surge-front error against Martin & Moyce (their gate delay), or the failure.
 pub fn dam_break(
-    scenes_dir: &Path,
+    scenes: &ShippedScenes,
     reference_dir: Option<&Path>,
     sets: &[String],
 ) -> Result<Result<f64, SimError>, String> {
     let mut all = vec!["sph.dx_m=0.01".to_string()];
     all.extend(sets.iter().cloned());
-    let scene = Scene::load(&scenes_dir.join("dam_break_zheng2012.toml"), &all)
+    let scene = scenes
+        .load("dam_break_zheng2012.toml", &all)
         .map_err(|e| e.to_string())?;
     match crate::cases::dam_break_sampled(&scene, reference_dir, Some(0.01)) {
         Ok(r) => Ok(Ok(r.error)),
@@ -74,7 +75,7 @@ pub const DAM_BREAK_BOUND: f64 = 0.10;
 
 /// A fixed time step of `multiple` × h/c0 (the acoustic limit; the adaptive default is 0.2) with `integrator`.
 pub fn time_step_cell(
-    scenes: &Path,
+    scenes: &ShippedScenes,
     reference: Option<&Path>,
     multiple: f64,
     integrator: Integrator,
@@ -100,7 +101,7 @@ pub fn time_step_cell(
 
 /// c0 = `multiple` × √(2gH) (the default is 10).
 pub fn sound_speed_cell(
-    scenes: &Path,
+    scenes: &ShippedScenes,
     reference: Option<&Path>,
     multiple: f64,
 ) -> Result<Cell, String> {
@@ -117,7 +118,7 @@ pub fn sound_speed_cell(
 
 /// The free-surface rule at `beta` (None: off).
 pub fn beta_cell(
-    scenes: &Path,
+    scenes: &ShippedScenes,
     reference: Option<&Path>,
     beta: Option<f64>,
 ) -> Result<Cell, String> {
@@ -134,7 +135,7 @@ pub fn beta_cell(
 
 /// Mirror walls with repulsion `coefficient` (m²/s²; the default is c0²/100 = 3.924 here; 0 is none).
 pub fn repulsion_cell(
-    scenes: &Path,
+    scenes: &ShippedScenes,
     reference: Option<&Path>,
     coefficient: f64,
 ) -> Result<Cell, String> {
@@ -157,7 +158,11 @@ pub const PADDLE_SPIKE_BOUND: f64 = 0.25;
 /// The seed's irregular paddle signal (its four cycles, paddle amplitudes × `scale`) in a 4 m flume at
 /// dx = 0.04 m, blended (the seed's tanh, eqs. 1.13–1.16) or not (`blended = false`: the velocity jumps at every
 /// junction and at the end). Measures the largest jump of the paddle force between 5 ms samples over its range.
-pub fn paddle_signal_cell(scenes: &Path, blended: bool, scale: f64) -> Result<Cell, String> {
+pub fn paddle_signal_cell(
+    scenes: &ShippedScenes,
+    blended: bool,
+    scale: f64,
+) -> Result<Cell, String> {
     let cycles = [(0.03, 1.2), (0.06, 1.6), (0.02, 0.8), (0.045, 1.4)]
         .iter()
         .map(|(a, t)| format!("{{amplitude_m={},period_s={t}}}", a * scale))
@@ -182,8 +187,9 @@ pub fn paddle_signal_cell(scenes: &Path, blended: bool, scale: f64) -> Result<Ce
         // The instant force: the jump is the water hammer itself, which a mean over the output interval would hide.
         "probes=[{name=\"f\",kind=\"paddle_force\",sampling=\"instant\"}]".into(),
     ];
-    let scene =
-        Scene::load(&scenes.join("irregular_zheng2012.toml"), &sets).map_err(|e| e.to_string())?;
+    let scene = scenes
+        .load("irregular_zheng2012.toml", &sets)
+        .map_err(|e| e.to_string())?;
     let axis = if blended {
         "paddle signal, tanh-blended"
     } else {
@@ -277,6 +283,22 @@ pub const LONG_RUN_WENDLAND: &[&str] = &[
     "sph.boundary={method=\"mirror_particles\",layers=4,wall_pressure=\"adami2012\"}",
 ];
 
+/// What a cell says under its setting: the error, or the failure's kind and time on two lines.
+fn detail_lines(c: &Cell) -> Vec<String> {
+    match &c.outcome {
+        Outcome::Stable { error } | Outcome::Degraded { error, .. } => {
+            vec![format!("err {:.1} %", 100.0 * error)]
+        }
+        Outcome::BlewUp { failure } => {
+            let k = serde_json::to_value(&failure.failure)
+                .ok()
+                .and_then(|v| v.get("kind").and_then(|k| k.as_str()).map(str::to_string))
+                .unwrap_or_default();
+            vec![k, format!("at {:.3} s", failure.time_s)]
+        }
+    }
+}
+
 /// The chart: one row per axis, one box per setting, coloured by outcome, with the error or failure kind.
 pub fn chart(cells: &[Cell], out: &Path) -> Result<(), String> {
     use plotters::prelude::*;
@@ -303,11 +325,31 @@ pub fn chart(cells: &[Cell], out: &Path) -> Result<(), String> {
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|x| e(&x))?;
     }
-    let (bw, bh, left, top) = (120i32, 56i32, 200i32, 50i32);
+    // Cells and the label column as wide as their text (about 0.6 em a character in sans-serif), so nothing
+    // overflows into its neighbour.
+    let em = |s: &str, px: i32| (0.6 * px as f64 * s.chars().count() as f64).ceil() as i32;
+    let details: Vec<Vec<String>> = cells.iter().map(detail_lines).collect();
+    let bw = cells
+        .iter()
+        .zip(&details)
+        .map(|(c, d)| {
+            d.iter()
+                .map(|l| em(l, 11))
+                .max()
+                .unwrap_or(0)
+                .max(em(&c.setting, 14))
+        })
+        .max()
+        .unwrap_or(0)
+        .max(100)
+        + 18;
+    let left = axes.iter().map(|a| em(a, 14)).max().unwrap_or(0) + 24;
+    let (bh, top) = (66i32, 50i32);
     let size = (
         (left + bw * width as i32 + 20) as u32,
         (top + bh * axes.len() as i32 + 40) as u32,
     );
+    crate::studies::chart::register_font();
     let root = SVGBackend::new(out, size).into_drawing_area();
     root.fill(&WHITE).map_err(|x| e(&x))?;
     let text =
@@ -337,20 +379,10 @@ pub fn chart(cells: &[Cell], out: &Path) -> Result<(), String> {
             .map_err(|x| e(&x))?;
             root.draw(&text(&c.setting, x + 8, y + 8, 14))
                 .map_err(|x| e(&x))?;
-            let detail = match &c.outcome {
-                Outcome::Stable { error } | Outcome::Degraded { error, .. } => {
-                    format!("err {:.1} %", 100.0 * error)
-                }
-                Outcome::BlewUp { failure } => {
-                    let k = serde_json::to_value(&failure.failure)
-                        .ok()
-                        .and_then(|v| v.get("kind").and_then(|k| k.as_str()).map(str::to_string))
-                        .unwrap_or_default();
-                    format!("{k} @ {:.3} s", failure.time_s)
-                }
-            };
-            root.draw(&text(&detail, x + 8, y + 30, 11))
-                .map_err(|x| e(&x))?;
+            for (k, line) in detail_lines(c).iter().enumerate() {
+                root.draw(&text(line, x + 8, y + 28 + 14 * k as i32, 11))
+                    .map_err(|x| e(&x))?;
+            }
         }
     }
     root.present().map_err(|x| e(&x))?;
@@ -359,7 +391,7 @@ pub fn chart(cells: &[Cell], out: &Path) -> Result<(), String> {
 
 /// Every axis of the map, in order.
 pub fn map(
-    scenes: &Path,
+    scenes: &ShippedScenes,
     reference: Option<&Path>,
     mut say: impl FnMut(&Cell),
 ) -> Result<Vec<Cell>, String> {
@@ -416,12 +448,10 @@ pub fn map(
 mod tests {
     use super::*;
     use crate::sph::FailureKind;
-    use std::path::PathBuf;
 
-    /// The shipped scenes, and the reference data built in.
-    fn dirs() -> (PathBuf, Option<&'static Path>) {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-        (root.join("examples/scenes"), None)
+    /// The shipped scenes and the reference data, both built in.
+    fn dirs() -> (ShippedScenes, Option<&'static Path>) {
+        (ShippedScenes::default(), None)
     }
 
     fn blew_up_on_density(c: &Cell) -> bool {

@@ -9,11 +9,30 @@
 //! `cargo build -p sphflume-fmu --lib` in its own profile (a no-op when the library is up to date; `--no-build`
 //! skips it).
 
+use clap::Parser;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
+/// Package sphflume as FMI 2.0 and FMI 3.0 Co-Simulation FMUs: target/fmu/sphflume.fmu and sphflume-fmi3.fmu,
+/// each with the shared library of this packager's profile, a modelDescription.xml generated from the variable
+/// table, and the scene as resources/scene.toml. The scene's probes become the FMU's outputs, in scene order.
+#[derive(Parser)]
+#[command(name = "package-fmu", version)]
+struct Args {
+    /// The scene to package (default: examples/scenes/fmu_flume.toml).
+    #[arg(long, value_name = "FILE")]
+    scene: Option<PathBuf>,
+    /// Where the FMUs go (default: target/fmu beside this packager's profile directory).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Do not run `cargo build -p sphflume-fmu --lib` first (the library must then be up to date).
+    #[arg(long)]
+    no_build: bool,
+}
+
 fn main() -> ExitCode {
-    match run() {
+    let args = Args::parse();
+    match run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("package-fmu: {e}");
@@ -22,33 +41,25 @@ fn main() -> ExitCode {
     }
 }
 
-fn run() -> Result<(), String> {
+fn run(args: Args) -> Result<(), String> {
     let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let mut scene = manifest.join("../examples/scenes/fmu_flume.toml");
+    let scene = args
+        .scene
+        .unwrap_or_else(|| manifest.join("../examples/scenes/fmu_flume.toml"));
     let exe = std::env::current_exe().map_err(|e| e.to_string())?;
     // target/<profile>/package-fmu: the cdylib sits beside it, the FMUs go to target/fmu.
     let profile_dir = exe
         .parent()
         .ok_or("cannot locate the build directory")?
         .to_path_buf();
-    let mut out = profile_dir
-        .parent()
-        .ok_or("cannot locate the target directory")?
-        .join("fmu");
-    let mut build = true;
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--scene" => scene = args.next().ok_or("--scene needs a FILE")?.into(),
-            "--out" => out = args.next().ok_or("--out needs a DIR")?.into(),
-            "--no-build" => build = false,
-            "-h" | "--help" => {
-                println!("package-fmu [--scene FILE] [--out DIR] [--no-build]");
-                return Ok(());
-            }
-            other => return Err(format!("unknown argument `{other}` (try --help)")),
-        }
-    }
+    let out = match args.out {
+        Some(o) => o,
+        None => profile_dir
+            .parent()
+            .ok_or("cannot locate the target directory")?
+            .join("fmu"),
+    };
+    let build = !args.no_build;
     if build {
         build_library(&manifest, &profile_dir)?;
     }

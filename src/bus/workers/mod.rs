@@ -25,6 +25,6 @@ mod spread;
 mod worker;
 
 pub use client::{AskError, WorkerClient};
-pub use request::{referenced_files, request};
+pub use request::{referenced_files, request, request_from_text};
 pub use spread::Spread;
 pub use worker::{Worker, WorkerOptions};

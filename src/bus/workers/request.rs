@@ -23,6 +23,17 @@ pub fn request(
 ) -> Result<WorkRequest, String> {
     let text = std::fs::read_to_string(scene_path)
         .map_err(|e| format!("{}: cannot read: {e}", scene_path.display()))?;
+    request_from_text(id, scene_path, text, overrides, point)
+}
+
+/// [`request`] of a scene already read (`scene_path` names it; the files it refers to are read beside it).
+pub fn request_from_text(
+    id: &str,
+    scene_path: &Path,
+    text: String,
+    overrides: &[String],
+    point: Option<PointSpec>,
+) -> Result<WorkRequest, String> {
     let scene = Scene::from_text(scene_path, &text, overrides).map_err(|e| e.to_string())?;
     let dir = scene_path.parent().unwrap_or(Path::new("."));
     let mut files = BTreeMap::new();

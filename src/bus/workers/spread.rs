@@ -2,7 +2,7 @@
 //! answer, and each answer checked against what was asked.
 
 use super::client::{AskError, WorkerClient};
-use super::request::request;
+use super::request::request_from_text;
 use crate::bus::config::NetOptions;
 use crate::bus::keys::WorkerKeys;
 use crate::studies::sweep::{Local, Point, Runner, SweepArgs, SweepCase, VARIANTS};
@@ -58,9 +58,13 @@ impl Runner for Spread {
             }
         };
         let (file, sets) = case.scene();
-        let path = a.scenes_dir.join(file);
         // What a local run would say about a scene that does not load (and the same error).
-        let base = match request("", &path, &sets, None) {
+        let base = match a
+            .scenes
+            .read(file)
+            .map_err(|e| e.to_string())
+            .and_then(|(path, text)| request_from_text("", &path, text, &sets, None))
+        {
             Ok(r) => r,
             Err(_) => return Local.run(case, a, jobs, done),
         };
@@ -134,7 +138,7 @@ impl Runner for Spread {
                         let (dx, v) = &jobs[i];
                         match crate::studies::sweep::run_point(
                             case,
-                            &a.scenes_dir,
+                            &a.scenes,
                             a.reference_dir.as_deref(),
                             *dx,
                             v,
@@ -159,7 +163,7 @@ impl Runner for Spread {
                 let (dx, v) = &jobs[i];
                 let p = crate::studies::sweep::run_point(
                     case,
-                    &a.scenes_dir,
+                    &a.scenes,
                     a.reference_dir.as_deref(),
                     *dx,
                     v,

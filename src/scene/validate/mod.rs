@@ -2,14 +2,16 @@
 //! checked once and its defaults resolved into the core's [`Params`], [`Geometry`] and [`Probe`]s. The sections
 //! are checked in one fixed order, so the error a user is told is the first bad field in it: the method's own
 //! fields (`sph`), the tank and the water (`tank`), the paddle (`paddle`), the beach and the sponge (`tank`),
-//! the method's fields that depend on those (`sph`), the run, the probes (`probes`).
+//! the method's fields that depend on those (`sph`), the run, the probes (`probes`), the reference curves drawn beside them (`references`).
 
 mod field;
 mod paddle;
 mod probes;
+mod references;
 mod sph;
 mod tank;
 
+pub use references::ReferenceCurve;
 pub use tank::MAX_PARTICLES;
 
 use crate::scene::error::SceneError;
@@ -33,6 +35,8 @@ pub struct Scene {
     /// `sph.max_lost_fraction`: kept out of the core's `Params` (and so out of the scene's fingerprint) because it
     /// judges the run without changing what is simulated, as `end_time_s` does.
     pub max_lost_fraction: f64,
+    /// Published curves to draw beside probes: (probe name, curve).
+    pub references: Vec<(String, ReferenceCurve)>,
 }
 
 impl Scene {
@@ -86,6 +90,7 @@ impl SceneFile {
         let params = sph::params(chk, &self.sph, &method, &tank, top)?;
         let (end, interval) = run(chk, &self.run)?;
         let probes = probes::probes(chk, &self.probes, &tank, interval)?;
+        let references = references::references(chk, &self.references, &probes)?;
 
         Ok(Scene {
             source: path.to_path_buf(),
@@ -101,6 +106,7 @@ impl SceneFile {
             output_interval_s: interval,
             paddle_motion,
             max_lost_fraction: self.sph.max_lost_fraction,
+            references,
         })
     }
 }

@@ -8,7 +8,7 @@ use std::path::Path;
 /// The cases a sweep can run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SweepCase {
-    /// The seed's dam break (n² = 2): surge-front RMS error against Martin & Moyce (1952), best gate shift.
+    /// The seed's dam break (n² = 2): surge-front RMS error against Martin & Moyce (1952) on their clock (gate delay).
     DamBreak,
     /// The seed's solitary wave: the worse of |celerity error| against √(g(d + H)) between gauges 2 m apart and
     /// the height lost between them (the celerity alone hardly changes with resolution: 0.2–0.3 %).
@@ -42,7 +42,7 @@ impl SweepCase {
     /// What the error is.
     pub fn metric(self) -> &'static str {
         match self {
-            SweepCase::DamBreak => "surge-front RMS error vs Martin & Moyce (best gate shift)",
+            SweepCase::DamBreak => "surge-front RMS error vs Martin & Moyce (their gate delay)",
             SweepCase::Solitary => {
                 "worst of |celerity error| vs √(g(d+H)) and height loss over 2 m"
             }

@@ -29,7 +29,8 @@ pub struct SweepArgs {
     pub dx: Option<Vec<f64>>,
     pub variants: Option<Vec<String>>,
     pub out: PathBuf,
-    pub scenes_dir: PathBuf,
+    /// Where the case's shipped scene is read (built in by default).
+    pub scenes: crate::scene::ShippedScenes,
     pub reference_dir: Option<PathBuf>,
 }
 
@@ -59,7 +60,7 @@ impl Runner for Local {
     ) -> Result<Vec<Point>, String> {
         let mut points = vec![];
         for (dx, v) in jobs {
-            let p = run_point(case, &a.scenes_dir, a.reference_dir.as_deref(), *dx, v)?;
+            let p = run_point(case, &a.scenes, a.reference_dir.as_deref(), *dx, v)?;
             done(&p);
             points.push(p);
         }

@@ -36,20 +36,13 @@ pub struct Point {
 /// Run one point: the case's scene at `dx` with `variant`, in the current rayon pool.
 pub fn run_point(
     case: SweepCase,
-    scenes_dir: &Path,
+    scenes: &crate::scene::ShippedScenes,
     reference_dir: Option<&Path>,
     dx: f64,
     variant_name: &str,
 ) -> Result<Point, String> {
     let (file, sets) = case.scene();
-    let path = scenes_dir.join(file);
-    let text = std::fs::read_to_string(&path).map_err(|source| {
-        crate::scene::SceneError::Read {
-            file: path.clone(),
-            source,
-        }
-        .to_string()
-    })?;
+    let (path, text) = scenes.read(file).map_err(|e| e.to_string())?;
     point_from_text(case, &path, &text, &sets, reference_dir, dx, variant_name)
 }
 
