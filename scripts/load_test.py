@@ -18,9 +18,11 @@ import pathlib
 import sys
 import time
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests" / "python"))
-from busutil import Controller, Node, session  # noqa: E402
+import sphflume
 
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+SCENE = ROOT / "examples" / "scenes" / "cosim_flume.toml"
+BIN = os.environ.get("SPHFLUME_BIN", str(ROOT / "target" / "debug" / "sphflume"))
 CMD = b'{"schema":"sphflume.paddle_cmd.v1","t_s":%r,"x_m":%r,"u_m_s":0.0}'
 
 
@@ -29,7 +31,7 @@ def publisher(endpoint, key, rate, seconds, seed, sent_q, start_ev):
     travel limit; report how many were put."""
     import zenoh
 
-    s = session(connect=[endpoint])
+    s = sphflume.open_session(connect=[endpoint])
     pub = s.declare_publisher(key, congestion_control=zenoh.CongestionControl.BLOCK)
     deadline = time.monotonic() + 10
     while not pub.matching_status.matching and time.monotonic() < deadline:
@@ -59,47 +61,47 @@ def publisher(endpoint, key, rate, seconds, seed, sent_q, start_ev):
 
 def stepper(ctl, refused):
     """ctl/step, retried while the node answers that its inbound queue is full (a refusal it counts in
-    `dropped_inbound`, as it does commands); `refused[0]` counts those answers."""
-    key = ctl.node.key("ctl/step")
+    `dropped_inbound`, as it does commands); `refused[0]` counts those answers. The reply, ok or not."""
     while True:
-        rs = list(ctl.s.get(key, payload=b'{"schema":"sphflume.step_request.v1"}', timeout=20.0))
-        assert len(rs) == 1, f"{len(rs)} replies"
-        if rs[0].ok is not None:
-            return json.loads(rs[0].ok.payload.to_bytes())
-        why = rs[0].err.payload.to_string()
-        assert "inbound queue is full" in why, why
-        refused[0] += 1
-        time.sleep(0.005)
+        try:
+            return ctl.control("step", b'{"schema":"sphflume.step_request.v1"}')
+        except sphflume.BusError as e:
+            assert "inbound queue is full" in str(e), e
+            refused[0] += 1
+            time.sleep(0.005)
 
 
 def run(seconds=60.0, rate=10_000, step_every=0.02, slow_s=0.05, verbose=True):
-    node = Node("--set", "sph.dx_m=0.025", "--set", "paddle.motion.max_travel_m=0.04", "--interval", "0.01")
-    ctl = Controller(node)
+    node = sphflume.Node(SCENE, "--set", "sph.dx_m=0.025", "--set", "paddle.motion.max_travel_m=0.04", "--interval",
+                         "0.01", binary=BIN)
+    ctl = node.client()
     result = {"seconds": seconds, "rate_target": rate}
     procs = []
     try:
         # The slow subscriber: its own session, 50 ms per sample.
-        slow = session(connect=[node.endpoint])
+        slow = sphflume.open_session(connect=[node.endpoint])
         slow_seen = [0]
 
         def sleepy(sample):
             slow_seen[0] += 1
             time.sleep(slow_s)
 
-        subs = [slow.declare_subscriber(node.key(t), sleepy) for t in ("gauges", "wall/loads", "status")]
-        gauges = ctl.collect("gauges")
+        subs = [slow.declare_subscriber(sphflume.node_key(node.id, t), sleepy)
+                for t in ("gauges", "wall/loads", "status")]
+        published = ctl.collect()
         refused = [0]
         step = lambda: stepper(ctl, refused)  # noqa: E731
-        assert step()["ok"]
+        assert step().ok
         ctx = mp.get_context("spawn")
         sent_q, start_ev = ctx.Queue(), ctx.Event()
         for seed in (0, 1):
             p = ctx.Process(target=publisher,
-                            args=(node.endpoint, node.key("paddle/cmd"), rate / 2, seconds, seed, sent_q, start_ev))
+                            args=(node.endpoint, sphflume.node_key(node.id, "paddle/cmd"), rate / 2, seconds, seed,
+                                  sent_q, start_ev))
             p.start()
             procs.append(p)
         time.sleep(3.0)  # the publishers' sessions are up
-        rss0 = node.rss_kib()
+        rss0 = node.resident_kib()
         rss_peak, rss_samples = rss0, []
         start_ev.set()
         t0 = time.monotonic()
@@ -109,9 +111,9 @@ def run(seconds=60.0, rate=10_000, step_every=0.02, slow_s=0.05, verbose=True):
         while time.monotonic() - t0 < seconds + 0.5:
             r = step()
             steps += 1
-            t = r["t_s"]
-            probes = {v["name"]: v["value"] for v in r.get("outputs", {}).get("probes", [])}
-            ok = r["ok"] and bool(probes) and all(math.isfinite(v) for v in probes.values())
+            t = r.t_s
+            probes = r.outputs.values() if r.outputs else {}
+            ok = r.ok and bool(probes) and all(math.isfinite(v) for v in probes.values())
             if t_prev is not None and abs(t - (t_prev + h)) > 1e-9:
                 ok = False
             if not ok:
@@ -120,7 +122,7 @@ def run(seconds=60.0, rate=10_000, step_every=0.02, slow_s=0.05, verbose=True):
             replies[round(t, 9)] = probes
             now = time.monotonic()
             if now - last_rss >= 0.5:
-                rss = node.rss_kib()
+                rss = node.resident_kib()
                 rss_peak = max(rss_peak, rss)
                 rss_samples.append(rss)
                 last_rss = now
@@ -130,29 +132,27 @@ def run(seconds=60.0, rate=10_000, step_every=0.02, slow_s=0.05, verbose=True):
         for p in procs:
             p.join(30)
         time.sleep(1.0)
-        assert step()["ok"]
+        assert step().ok
         # Status carries the counters; wait until the node has taken everything that arrived.
         deadline = time.monotonic() + 30
-        stats = ctl.collect("status")
         while True:
-            assert step()["ok"]
+            assert step().ok
             time.sleep(0.2)
-            st = stats[-1] if stats else None
-            if st:
-                total = st["accepted_commands"] + sum(st["rejected_commands"].values()) + st["dropped_inbound"]
-                if total >= sent + refused[0] or time.monotonic() > deadline:
-                    break
+            st = ctl.wait_status()  # the latest, since that step
+            total = st.commands_counted()
+            if total >= sent + refused[0] or time.monotonic() > deadline:
+                break
         # Lockstep replies agree with what was published for the same time.
-        published = {round(g["t_s"], 9): {v["name"]: v["value"] for v in g["gauges"]} for g in list(gauges)}
+        published = {round(g.t_s, 9): {v.name: v.value for v in g.gauges} for g in list(published.gauges)}
         mismatched = sum(1 for t, v in replies.items()
                          if t in published and any(v.get(n) != x for n, x in published[t].items()))
         compared = sum(1 for t in replies if t in published)
         result.update(
             commands_sent=sent,
             commands_per_s=round(sent / seconds),  # the publishers put for exactly `seconds`
-            accepted=st["accepted_commands"],
-            rejected=st["rejected_commands"],
-            dropped_inbound=st["dropped_inbound"],
+            accepted=st.accepted_commands,
+            rejected=st.rejected_commands,
+            dropped_inbound=st.dropped_inbound,
             accounted=total,
             step_requests_refused_queue_full=refused[0],
             lockstep_steps=steps,
@@ -162,7 +162,7 @@ def run(seconds=60.0, rate=10_000, step_every=0.02, slow_s=0.05, verbose=True):
             slow_subscriber_samples=slow_seen[0],
             rss_kib_start=rss0,
             rss_kib_peak=rss_peak,
-            rss_kib_end=node.rss_kib(),
+            rss_kib_end=node.resident_kib(),
             node_alive=node.proc.poll() is None,
         )
         for s_ in subs:

@@ -20,5 +20,7 @@ if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi
 .venv/bin/pip install --quiet --disable-pip-version-check -r requirements-test.txt
+# The Python client (python/), as a user installs it; the tests import it from .venv.
+.venv/bin/pip install --quiet --disable-pip-version-check ./python
 SPHFLUME_BIN="$PWD/target/debug/sphflume" SPHFLUME_FMU_DIR="$PWD/target/fmu" \
   .venv/bin/python -m pytest -q tests/python

@@ -11,7 +11,8 @@ mid-flume gauge in both runs:
 
     python examples/python/absorber.py [--bin target/debug/sphflume] [--set sph.dx_m=0.01] [--json]
 
-It starts its own node in lockstep mode on a free loopback port and stops it by PID.
+It starts its own node in lockstep mode on a free loopback port (`sphflume.Node`) and stops it by PID; the
+controller talks to it through `sphflume.Client` (`pip install './python[bus]'`).
 """
 
 import argparse
@@ -19,89 +20,27 @@ import json
 import math
 import os
 import pathlib
-import signal
-import socket
-import subprocess
 import sys
 import time
 import tomllib
 
-import zenoh
+import sphflume
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCENE = ROOT / "examples" / "scenes" / "cosim_flume.toml"
 G = 9.81
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def open_session(endpoint):
-    conf = zenoh.Config()
-    conf.insert_json5("mode", '"peer"')
-    conf.insert_json5("connect/endpoints", json.dumps([endpoint]))
-    conf.insert_json5("listen/endpoints", "[]")
-    conf.insert_json5("scouting/multicast/enabled", "false")
-    return zenoh.open(conf)
-
-
-class Flume:
-    def __init__(self, binary, sets, node_id):
-        self.port = free_port()
-        self.endpoint = f"tcp/127.0.0.1:{self.port}"
-        args = [binary, "serve", str(SCENE), "--id", node_id, "--mode", "lockstep", "--listen", self.endpoint]
-        for s in sets:
-            args += ["--set", s]
-        self.proc = subprocess.Popen(args, stdout=subprocess.PIPE, text=True)
-        line = self.proc.stdout.readline()
-        if not line.startswith("sphflume serve:"):
-            self.stop()
-            raise SystemExit(f"serve did not start: {line!r}")
-        self.id = node_id
-        self.s = open_session(self.endpoint)
-        self.cmd = self.s.declare_publisher(self.key("paddle/cmd"), congestion_control=zenoh.CongestionControl.BLOCK)
-        deadline = time.monotonic() + 30
-        while not (self.cmd.matching_status.matching and list(self.s.liveliness().get(f"sphflume/@v1/{node_id}"))):
-            if time.monotonic() > deadline:
-                raise SystemExit("node not found")
-            time.sleep(0.05)
-
-    def key(self, suffix):
-        return f"sphflume/@v1/{self.id}/{suffix}"
-
-    def control(self, action, payload=None):
-        (r,) = list(self.s.get(self.key(f"ctl/{action}"), payload=payload, timeout=60.0))
-        reply = json.loads(r.ok.payload.to_bytes())
-        if not reply["ok"]:
-            raise SystemExit(f"ctl/{action}: {reply['error']}")
-        return reply
-
-    def command(self, t, x, u):
-        self.cmd.put(json.dumps({"schema": "sphflume.paddle_cmd.v1", "t_s": t, "x_m": x, "u_m_s": u}).encode())
-
-    def step(self):
-        return self.control("step", b'{"schema":"sphflume.step_request.v1"}')["outputs"]
-
-    def stop(self):
-        if getattr(self, "s", None) is not None:
-            self.s.close()
-        if self.proc.poll() is None:
-            os.kill(self.proc.pid, signal.SIGTERM)
-            self.proc.wait(30)
-
-
 def experiment(binary, sets, absorb, amplitude=0.015, pulse_s=1.0, end_s=7.0):
-    f = Flume(binary, sets, "absorber" if absorb else "rigid")
-    try:
-        scene = f.control("state")["scene"]
-        h = scene["interval_s"]
+    args = [a for s in sets for a in ("--set", s)]
+    with sphflume.Node(SCENE, *args, node_id="absorber" if absorb else "rigid", binary=binary) as node, \
+            node.client(timeout_s=60.0) as f:
+        scene = f.scene
+        h = scene.interval_s
         first = f.step()  # t = h: the still state, to read the probes' positions
-        gauges = {g["name"]: g["x_m"] for g in first["probes"] if g["kind"] == "surface_elevation"}
+        gauges = {g.name: g.x_m for g in first.probes if g.kind == "surface_elevation"}
         x_gauge, x_mid = gauges["eta_paddle"], gauges["eta_mid"]
-        spec = tomllib.loads(scene["text"])
+        spec = tomllib.loads(scene.text)
         x_paddle, length = spec["paddle"]["x_rest_m"], spec["tank"]["length_m"]
         depth = max(b.get("y_m", 0.0) + b["height_m"] for b in spec["fluid"])
         c = math.sqrt(G * depth)
@@ -110,7 +49,7 @@ def experiment(binary, sets, absorb, amplitude=0.015, pulse_s=1.0, end_s=7.0):
         def eta_gen(t):
             return amplitude * 0.5 * (1 - math.cos(2 * math.pi * t / pulse_s)) if 0 <= t <= pulse_s else 0.0
 
-        t, x = first["t_s"], first["paddle_x_m"]
+        t, x = first.t_s, first.paddle_x_m
         history = []  # (t, eta at the paddle gauge)
         mid = []
         series = []
@@ -133,9 +72,9 @@ def experiment(binary, sets, absorb, amplitude=0.015, pulse_s=1.0, end_s=7.0):
             x += u * h
             f.command(tn, x, u)
             out = f.step()
-            t = out["t_s"]
-            x = out["paddle_x_m"]
-            eta = {p["name"]: p["value"] for p in out["probes"]}
+            t = out.t_s
+            x = out.paddle_x_m
+            eta = out.values()
             # A 60 ms low-pass against particle noise, less a 2 s mean: the paddle's displacement raises the mean
             # level (x d / L) and the gauges drift slowly; neither is a wave.
             smooth += (eta["eta_paddle"] - smooth) * min(1.0, h / 0.06)
@@ -165,7 +104,7 @@ def experiment(binary, sets, absorb, amplitude=0.015, pulse_s=1.0, end_s=7.0):
             col = [r[k] for r in rows]
             m = sum(col) / len(col)
             rms.append(math.sqrt(sum((v - m) ** 2 for v in col) / len(col)))
-        status = json.loads(list(f.s.get(f.key("ctl/state"), timeout=10.0))[0].ok.payload.to_bytes())
+        status = f.state()
         return {
             "absorbing": absorb,
             "incident_height_m": h_incident,
@@ -179,11 +118,9 @@ def experiment(binary, sets, absorb, amplitude=0.015, pulse_s=1.0, end_s=7.0):
             "t_rereflected_s": t_rerefl,
             "final_paddle_x_m": x,
             "steps": len(mid),
-            "end_t_s": status["t_s"],
+            "end_t_s": status.t_s,
             "series": series,
         }
-    finally:
-        f.stop()
 
 
 def main():

@@ -7,6 +7,7 @@ override through each interface:
 - FMU (FMI 2 through fmpy): doStep answers Discard, `status` output 2, the last successful time on the grid.
 No output anywhere holds a NaN or an infinity."""
 
+import dataclasses
 import json
 import math
 import os
@@ -18,7 +19,8 @@ from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 
-from busutil import BIN, ROOT, SCENE, Controller, Node
+import sphflume
+from expect import BIN, ROOT, SCENE
 
 FMU = pathlib.Path(os.environ.get("SPHFLUME_FMU_DIR", ROOT / "target" / "fmu")) / "sphflume.fmu"
 COARSE = ["sph.dx_m=0.025", "paddle.motion.max_travel_m=0.04"]
@@ -38,6 +40,8 @@ KINDS = {
 
 
 def finite(x):
+    if dataclasses.is_dataclass(x):
+        return finite(dataclasses.asdict(x))
     if isinstance(x, dict):
         return all(finite(v) for v in x.values())
     if isinstance(x, list):
@@ -65,30 +69,26 @@ def test_cli_blow_up_is_exit_3_with_failure_json(kind, tmp_path):
 
 @pytest.mark.parametrize("kind", KINDS)
 def test_node_blow_up_is_reported_and_the_node_keeps_serving(kind):
-    node = Node(*sets(kind))
-    ctl = Controller(node)
-    try:
-        statuses = ctl.collect("status")
-        gauges = ctl.collect("gauges")
-        reply = None
-        for _ in range(200):
-            reply = ctl.step(0.01)
-            if not reply["ok"]:
-                break
-        assert not reply["ok"] and "simulation failed" in reply["error"], reply
-        assert finite(reply), reply
-        again = ctl.step(0.01)
-        assert not again["ok"] and "has failed" in again["error"], again
-        st = ctl.latest_status(lambda s: s["failure"] is not None)
-        assert st["failure"]["failure"]["kind"] == kind, st
-        assert ctl.control("state")["ok"], "the node answers after the blow-up"
-        assert ctl.control("reset")["ok"]
-        assert ctl.latest_status(lambda s: s["failure"] is None and s["t_s"] == 0.0)
-        assert finite(statuses) and finite(gauges), "a NaN reached the bus"
+    with sphflume.Node(SCENE, *sets(kind), binary=BIN) as node, node.client() as ctl:
+        published = ctl.collect()
+        replies = []
+        with pytest.raises(sphflume.ControlError) as failed:
+            for _ in range(200):
+                replies.append(ctl.step(0.01))
+        reply = failed.value.reply
+        assert not reply.ok and "simulation failed" in reply.error, reply
+        assert finite(reply) and finite(replies), reply
+        with pytest.raises(sphflume.ControlError, match="has failed"):
+            ctl.step(0.01)
+        st = ctl.wait_status(lambda s: s.failure is not None)
+        assert st.failure.failure["kind"] == kind, st
+        assert ctl.state().ok, "the node answers after the blow-up"
+        ctl.reset()
+        assert ctl.wait_status(lambda s: s.failure is None and s.t_s == 0.0)
+        assert finite(ctl.statuses) and finite(published.gauges) and finite(published.loads), "a NaN reached the bus"
+        assert not ctl.invalid and not published.invalid
         assert node.proc.poll() is None
-    finally:
-        ctl.close()
-        assert node.stop() == 0
+    assert node.proc.returncode == 0
 
 
 @pytest.mark.parametrize("kind", KINDS)

@@ -15,8 +15,8 @@ import subprocess
 import threading
 import time
 
-from busutil import BIN, SCENE, TIMEOUT, Controller, Node
-from test_record import read_messages
+import sphflume
+from expect import BIN, SCENE, TIMEOUT
 
 TRIALS = 20
 SEED = 20261213
@@ -50,8 +50,8 @@ def outputs(path):
     # A killed file ends inside a chunk (the writer streams a chunk with a placeholder length and fills it in when
     # the chunk is finished): the reader stops there with an McapError or EOFError (read_messages catches only
     # those), after every finished chunk.
-    messages, err = read_messages(path)
-    return [(t, m.data) for t, _, m in messages if t in DETERMINISTIC], err
+    rec = sphflume.read_recording(path)
+    return [(r.topic, r.data) for r in rec.records if r.topic in DETERMINISTIC], rec.error
 
 
 def run_cmd(out, rec, *extra):
@@ -108,30 +108,25 @@ def test_serve_record_killed_at_random_moments(tmp_path):
     """Lockstep: the client counts the steps the node replied to before the kill, so the messages lost are
     exactly the replied steps missing from the file; they must be at most those of the last FLUSH_S."""
     ref_rec = tmp_path / "ref.mcap"
-    node = Node("--record", str(ref_rec), *SERVE_SET)
-    ctl = Controller(node)
-    try:
-        for _ in range(400):
-            assert ctl.step()["ok"]
-    finally:
-        ctl.close()
-        assert node.stop() == 0
+    with sphflume.Node(SCENE, "--record", str(ref_rec), *SERVE_SET, binary=BIN) as node, node.client() as ctl:
+        list(ctl.steps(400))
+    assert node.proc.returncode == 0
     ref, err = outputs(ref_rec)
     assert err is None and len(ref) == 802  # the outputs at t = 0, then two per step
     rng = random.Random(SEED + 1)
     lost_msgs, lost_bytes, kept = [], [], []
     for k in range(TRIALS):
         rec = tmp_path / f"n{k}.mcap"
-        node = Node("--record", str(rec), *SERVE_SET)
-        ctl = Controller(node)
+        node = sphflume.Node(SCENE, "--record", str(rec), *SERVE_SET, binary=BIN)
+        ctl = node.client()
+        ctl.timeout_s = 2.0  # a request in flight when the node dies gets no reply
         replied, stop = [], threading.Event()
 
         def stepper():
-            key, req = node.key("ctl/step"), b'{"schema":"sphflume.step_request.v1"}'
             while not stop.is_set() and len(replied) < 400:
-                # A short timeout: a request in flight when the node dies gets no reply.
-                rs = [r for r in ctl.s.get(key, payload=req, timeout=2.0) if r.ok is not None]
-                if not rs or not json.loads(rs[0].ok.payload.to_bytes())["ok"]:
+                try:
+                    ctl.step()
+                except (sphflume.BusError, sphflume.ControlError):
                     break
                 replied.append(time.monotonic())
 

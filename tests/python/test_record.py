@@ -1,41 +1,33 @@
-"""MCAP recordings read with the real mcap reader: `run --record`, `serve --record` killed with SIGKILL,
-`replay --drive` (bit-identical, and able to see a difference), and `replay` republishing onto zenoh."""
+"""MCAP recordings read with the `sphflume` package's reader (over the real mcap reader): `run --record`,
+`serve --record` killed with SIGKILL, `replay --drive` (bit-identical, and able to see a difference), and `replay`
+republishing onto zenoh."""
 
+import base64
 import json
+import math
 import os
-import pathlib
 import signal
 import subprocess
 import time
+import tomllib
 
-from mcap.reader import NonSeekingReader, make_reader
-from mcap.exceptions import McapError
+import numpy as np
+from mcap.reader import make_reader
 from mcap.writer import Writer, CompressionType
 
-from busutil import BEACH, BIN, SCENE, SCHEMAS, TIMEOUT, Controller, Node, every_probe, scene_probes, session, validate
+import sphflume
+from expect import BEACH, BIN, SCENE, SCHEMAS, TIMEOUT, UNITS, every_probe, scene_probes
 
 
-def read_messages(path):
-    """Every (topic, schema, message) in a file, in file order, and what ended it early (a file cut short has no
-    footer, so it is read as a stream, as a reader of a live or killed recording must)."""
-    out, error = [], None
-    with open(path, "rb") as f:
-        try:
-            for sch, ch, msg in NonSeekingReader(f).iter_messages(log_time_order=False):
-                out.append((ch.topic, sch, msg))
-        except (McapError, EOFError, ValueError) as e:
-            error = e
-    return out, error
-
-
-def check_channels(messages):
-    """Every channel's schema is the committed one, and every message is valid against it."""
-    for topic, sch, msg in messages:
-        assert sch.encoding == "jsonschema"
-        committed = (SCHEMAS / f"{sch.name}.schema.json").read_text()
-        assert sch.data.decode() == committed, f"{topic}: embedded schema differs from schemas/{sch.name}"
-        if topic != "particles":
-            validate(json.loads(msg.data))
+def check_channels(rec):
+    """Every channel's schema is the committed one; every message was valid against it (the reader validates)
+    and encodes back to the bytes' JSON exactly."""
+    assert rec.records
+    for name, data in rec.schemas.items():
+        assert data.decode() == (SCHEMAS / f"{name}.schema.json").read_text(), f"embedded schema {name} differs"
+    for r in rec.records:
+        assert r.message is not None, r.topic
+        assert r.message.to_dict() == json.loads(r.data), r.topic
 
 
 def drive(path):
@@ -58,24 +50,33 @@ def run_recorded(tmp_path, end="0.3"):
 def test_run_record_is_a_valid_mcap_with_the_scene_and_replays_bit_identically(tmp_path):
     rec = run_recorded(tmp_path)
     with open(rec, "rb") as f:
-        reader = make_reader(f)
-        summary = reader.get_summary()
+        summary = make_reader(f).get_summary()
         assert summary is not None and len(summary.chunk_indexes) >= 1
         assert all(c.compression == "zstd" for c in summary.chunk_indexes)
-        meta = {m.name: m.metadata for m in reader.iter_metadata()}
-    scene = meta["sphflume.scene"]
+    recording = sphflume.read_recording(rec)
+    scene = recording.scene
     assert scene["text"] == SCENE.read_text() and json.loads(scene["overrides"]) == ["run.end_time_s=0.3"]
-    messages, err = read_messages(rec)
-    assert err is None
-    check_channels(messages)
-    topics = [t for t, _, _ in messages]
+    assert recording.error is None
+    check_channels(recording)
+    topics = [r.topic for r in recording.records]
     rows = len(open(tmp_path / "out" / "series.csv").read().splitlines()) - 1
     assert topics.count("gauges") == rows == topics.count("wall/loads") == topics.count("status")
     # Log time is simulated time in ns.
-    g = [(m.log_time, json.loads(m.data)["t_s"]) for t, _, m in messages if t == "gauges"]
+    g = [(r.log_time_ns, r.message.t_s) for r in recording.records if r.topic == "gauges"]
     assert all(lt == round(t * 1e9) for lt, t in g)
-    clouds = [json.loads(m.data) for t, _, m in messages if t == "particles"]
-    assert len(clouds) == 4 and clouds[0]["point_stride"] == 28
+    clouds = recording.of(sphflume.PointCloud)
+    assert len(clouds) == 4 and clouds[0].point_stride == 28
+    # The particles as arrays: every particle of the run, each field where its offset says.
+    run = json.loads((tmp_path / "out" / "summary.json").read_text())
+    (t0, first), *_, (t_last, last) = recording.particles()
+    assert (t0, t_last) == (0.0, 0.3) and len(first) == len(last) == run["particles"]
+    assert first.dtype.names == ("x", "y", "z", "vx", "vy", "p", "fluid")
+    assert int(first["fluid"].sum()) == run["fluid_particles"] and set(np.unique(first["fluid"])) == {0.0, 1.0}
+    fluid = first[first["fluid"] == 1]
+    length = tomllib.loads(SCENE.read_text())["tank"]["length_m"]
+    assert np.all(first["z"] == 0) and 0 < fluid["x"].min() < fluid["x"].max() < length
+    x = np.frombuffer(base64.b64decode(clouds[0].data), "<f4").reshape(-1, 7)
+    assert np.array_equal(x[:, 5], first["p"]) and np.array_equal(x[:, 0], first["x"])
     rc, report = drive(rec)
     assert rc == 0 and report["bit_identical"] and report["max_abs_difference"] == 0.0
     assert report["outputs_compared"] == 2 * rows
@@ -86,12 +87,11 @@ def test_every_probe_of_a_beach_scene_is_recorded_written_and_replayed(tmp_path)
     r = subprocess.run([BIN, "run", str(BEACH), "--out", str(out), "--record", str(rec), "--quiet"],
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
-    messages, err = read_messages(rec)
-    assert err is None
-    check_channels(messages)
+    recording = sphflume.read_recording(rec)
+    assert recording.error is None
+    check_channels(recording)
     probes = scene_probes(BEACH)
-    data = lambda topic: [json.loads(m.data) for t, _, m in messages if t == topic]
-    rows = [every_probe(g, l, probes) for g, l in zip(data("gauges"), data("wall/loads"))]
+    rows = [every_probe(g, l, probes) for g, l in zip(recording.gauges, recording.loads)]
     # series.csv has the same probes and values (the same numbers, written as text).
     lines = (out / "series.csv").read_text().splitlines()
     assert lines[0].split(",") == ["t", *probes]
@@ -99,6 +99,20 @@ def test_every_probe_of_a_beach_scene_is_recorded_written_and_replayed(tmp_path)
     for row, line in zip(rows, lines[1:]):
         assert [repr(row[n]) for n in probes] == [repr(float(v)) for v in line.split(",")[1:]]
     assert rows[0]["runup"] == -0.2 < rows[-1]["runup"]
+    # The package's readers give the same arrays: the run directory's from the text, the recording's from the
+    # messages, probe by probe with the units summary.json and the messages name.
+    table = np.array([[float(v) for v in line.split(",")] for line in lines[1:]])
+    run = sphflume.read_run(out)
+    assert run.finished and run.failure is None and run.summary["steps"] > 0
+    assert run.series.names == list(probes) and np.array_equal(run.series.t_s, table[:, 0])
+    assert np.array_equal(run.series.values, table[:, 1:])
+    assert [run.series.unit(n) for n in probes] == [UNITS[k] for k in probes.values()]
+    assert run.series.probe("eta_toe").x_m == 0.4 and run.series.probe("p_back").y_m == 0.02
+    series = recording.series()
+    assert series.names == list(probes) and [series.unit(n) for n in probes] == [UNITS[k] for k in probes.values()]
+    assert np.array_equal(series.t_s, table[:, 0]) and np.array_equal(series.values, table[:, 1:])
+    assert np.array_equal(series["front"], run.series["front"]) and series.paddle_x_m.shape == (9,)
+    assert [len(e) for e in series.episodes()] == [9]
     rc, report = drive(rec)
     assert rc == 0 and report["bit_identical"], report
     # Each row: the paddle's position and velocity, and every probe.
@@ -116,37 +130,33 @@ def test_run_record_counts_splashes_in_every_status(tmp_path):
                         str(rec), "--quiet", *[a for s in sets for a in ("--set", s)]],
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
-    messages, err = read_messages(rec)
-    assert err is None
-    check_channels(messages)
-    lost = [json.loads(m.data)["lost_particles"] for t, _, m in messages if t == "status"]
+    recording = sphflume.read_recording(rec)
+    assert recording.error is None
+    check_channels(recording)
+    lost = [s.lost_particles for s in recording.status]
     summary = json.loads((out / "summary.json").read_text())
     assert lost[0] == 0 and lost == sorted(lost), lost
     assert lost[-1] == summary["lost_fluid_particles"] > 0, (lost, summary)
 
 
 def test_replay_drive_sees_a_changed_output(tmp_path):
-    rec = run_recorded(tmp_path, end="0.1")
-    messages, _ = read_messages(rec)
-    with open(rec, "rb") as f:
-        meta = {m.name: m.metadata for m in make_reader(f).iter_metadata()}
+    rec = sphflume.read_recording(run_recorded(tmp_path, end="0.1"))
     tampered = tmp_path / "tampered.mcap"
     with open(tampered, "wb") as f:
         w = Writer(f, compression=CompressionType.ZSTD)
         w.start()
-        w.add_metadata("sphflume.scene", meta["sphflume.scene"])
+        w.add_metadata("sphflume.scene", rec.scene)
         ids = {}
         changed = False
-        for topic, sch, msg in messages:
-            if topic not in ids:
-                sid = w.register_schema(sch.name, "jsonschema", sch.data)
-                ids[topic] = w.register_channel(topic, "json", sid)
-            data = msg.data
-            if topic == "gauges" and not changed and json.loads(data)["t_s"] > 0.05:
-                d = json.loads(data)
-                d["gauges"][1]["value"] += 0.001
-                data, changed = json.dumps(d).encode(), True
-            w.add_message(ids[topic], msg.log_time, data, msg.publish_time)
+        for r in rec.records:
+            if r.topic not in ids:
+                sid = w.register_schema(r.schema, "jsonschema", rec.schemas[r.schema])
+                ids[r.topic] = w.register_channel(r.topic, "json", sid)
+            data = r.data
+            if r.topic == "gauges" and not changed and r.message.t_s > 0.05:
+                r.message.gauges[1].value += 0.001
+                data, changed = r.message.to_json(), True
+            w.add_message(ids[r.topic], r.log_time_ns, data, r.publish_time_ns)
         w.finish()
     assert changed
     rc, report = drive(tampered)
@@ -157,23 +167,22 @@ def test_replay_drive_sees_a_changed_output(tmp_path):
 
 def test_killed_node_leaves_a_recording_readable_to_its_last_chunk(tmp_path):
     rec = tmp_path / "killed.mcap"
-    node = Node("--record", str(rec), "--record-particles", "0.05", mode="free")
-    ctl = Controller(node)
+    node = sphflume.Node(SCENE, "--record", str(rec), "--record-particles", "0.05", mode="free", binary=BIN)
     try:
-        ctl.latest_status(lambda s: s["t_s"] >= 0.3)
-        time.sleep(1.2)  # some finished chunks (one at least every 0.5 s)
-        node.kill()  # SIGKILL: no summary, no footer
+        with node.client() as ctl:
+            ctl.wait_status(lambda s: s.t_s >= 0.3)
+            time.sleep(1.2)  # some finished chunks (one at least every 0.5 s)
+            node.kill()  # SIGKILL: no summary, no footer
     finally:
-        ctl.close()
         node.kill()
     assert node.proc.returncode == -signal.SIGKILL
     size = os.path.getsize(rec)
     assert size > 0
-    messages, err = read_messages(rec)
-    topics = [t for t, _, _ in messages]
-    print(f"killed recording: {size} bytes, {len(messages)} messages readable, ended by {err!r}")
+    recording = sphflume.read_recording(rec)
+    topics = [r.topic for r in recording.records]
+    print(f"killed recording: {size} bytes, {len(topics)} messages readable, ended by {recording.error!r}")
     assert topics.count("gauges") >= 10 and topics.count("particles") >= 2
-    check_channels(messages)
+    check_channels(recording)
     rc, report = drive(rec)
     assert rc == 0 and report["bit_identical"], report
     assert report["outputs_compared"] == topics.count("gauges") + topics.count("wall/loads")
@@ -181,46 +190,41 @@ def test_killed_node_leaves_a_recording_readable_to_its_last_chunk(tmp_path):
 
 def test_lockstep_recording_with_commands_replays_and_republishes(tmp_path):
     rec = tmp_path / "lock.mcap"
-    node = Node("--record", str(rec), node_id="rec1")
-    ctl = Controller(node)
-    try:
+    with sphflume.Node(SCENE, "--record", str(rec), node_id="rec1", binary=BIN) as node, node.client() as ctl:
         for k in range(1, 21):
             t = 0.02 * k
-            ctl.command(t, 0.005 * (1 - __import__("math").cos(10 * t)), 0.05 * __import__("math").sin(10 * t))
-            assert ctl.step()["ok"]
+            ctl.command(t, 0.005 * (1 - math.cos(10 * t)), 0.05 * math.sin(10 * t))
+            ctl.step()
         ctl.put_raw(b"nonsense")
-        assert ctl.control("reset")["ok"]
+        ctl.reset()
         ctl.command(0.04, 0.001, 0.0)
-        for _ in range(5):
-            assert ctl.step()["ok"]
-    finally:
-        ctl.close()
-        assert node.stop() == 0
-    messages, err = read_messages(rec)
-    assert err is None
-    check_channels(messages)
-    topics = [t for t, _, _ in messages]
+        list(ctl.steps(5))
+    assert node.proc.returncode == 0
+    recording = sphflume.read_recording(rec)
+    assert recording.error is None
+    check_channels(recording)
+    topics = [r.topic for r in recording.records]
     assert topics.count("paddle/cmd") == 21 and topics.count("paddle/cmd/rejected") == 1
     assert topics.count("ctl/events") == 1
+    assert [len(e) for e in recording.series().episodes()] == [21, 6]  # t = 0 and 20 steps; reset, 5 steps
+    cmds = recording.command_arrays()
+    assert np.array_equal(cmds["t_s"][:20], 0.02 * np.arange(1, 21)) and cmds["x_m"][-1] == 0.001
+    assert cmds["applied_s"][-1] == 0.0  # put after the reset, at t = 0
     rc, report = drive(rec)
     assert rc == 0 and report["bit_identical"] and report["commands"] == 21 and report["resets"] == 1
 
     # Republish onto zenoh as fast as possible, to a listener of our own.
-    port = __import__("busutil").free_port()
-    s = session(listen=[f"tcp/127.0.0.1:{port}"])
-    got = []
-    sub = s.declare_subscriber("sphflume/@v1/rec1/gauges", lambda x: got.append(json.loads(x.payload.to_bytes())))
+    port = sphflume.free_port()
+    s = sphflume.open_session(listen=[f"tcp/127.0.0.1:{port}"])
+    got = sphflume.Collector(s, "rec1")
     try:
         r = subprocess.run([BIN, "replay", str(rec), "--speed", "0", "--connect", f"tcp/127.0.0.1:{port}"],
                            capture_output=True, text=True, timeout=TIMEOUT * 3)
         assert r.returncode == 0, r.stderr
         summary = json.loads(r.stdout)
         assert summary["subscriber_found"] and summary["id"] == "rec1"
-        deadline = time.monotonic() + TIMEOUT
-        while len(got) < topics.count("gauges") and time.monotonic() < deadline:
-            time.sleep(0.05)
-        recorded = [json.loads(m.data) for t, _, m in messages if t == "gauges"]
-        assert got == recorded
+        assert got.wait(topics.count("gauges"), TIMEOUT) and not got.invalid
+        assert got.gauges == recording.gauges and got.loads == recording.loads
     finally:
-        sub.undeclare()
+        got.close()
         s.close()
