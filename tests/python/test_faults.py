@@ -49,8 +49,9 @@ def complete_prefix_bytes(path):
 def outputs(path):
     # A killed file ends inside a chunk (the writer streams a chunk with a placeholder length and fills it in when
     # the chunk is finished): the reader stops there with an McapError or EOFError (read_messages catches only
-    # those), after every finished chunk.
-    rec = sphflume.read_recording(path)
+    # those), after every finished chunk. Not validated here (≈ 0.5 ms a message, 10 s over the trials): the bytes
+    # are compared with the uninterrupted run's, whose messages test_record validates.
+    rec = sphflume.read_recording(path, validate=False)
     return [(r.topic, r.data) for r in rec.records if r.topic in DETERMINISTIC], rec.error
 
 
