@@ -129,7 +129,7 @@ class Client:
                                                        congestion_control=zenoh.CongestionControl.BLOCK)
             self._status_sub = self.session.declare_subscriber(self.key("status"),
                                                                zenoh.handlers.RingChannel(self.STATUS_RING))
-            self.statuses: list[Status] = []
+            self._statuses: list[Status] = []  # drained from the ring, oldest first
             self.invalid: list[tuple[str, bytes, str]] = []
             self._mark = 0
             self._scene: SceneInfo | None = None
@@ -168,7 +168,7 @@ class Client:
         reply comes within `timeout_s` or the reply is an error."""
         key = self.key(f"ctl/{action}")
         self._drain()
-        self._mark = len(self.statuses)
+        self._mark = len(self._statuses)
         replies = list(self.session.get(key, payload=payload, timeout=self.timeout_s))
         if len(replies) != 1:
             raise BusError(f"{key}: {len(replies)} replies")
@@ -272,31 +272,37 @@ class Client:
     # ---- status ----
 
     def _drain(self) -> None:
-        if len(self.statuses) > 2 * self.STATUS_RING:  # keep the latest, so a long session stays small
-            cut = len(self.statuses) - self.STATUS_RING
-            del self.statuses[:cut]
+        if len(self._statuses) > 2 * self.STATUS_RING:  # keep the latest, so a long session stays small
+            cut = len(self._statuses) - self.STATUS_RING
+            del self._statuses[:cut]
             self._mark = max(0, self._mark - cut)
         while (sample := self._status_sub.try_recv()) is not None:
             payload = sample.payload.to_bytes()
             try:
-                self.statuses.append(Status.from_json(payload, self.validate))
+                self._statuses.append(Status.from_json(payload, self.validate))
             except Exception as e:  # noqa: BLE001 - kept, as the Collector keeps them
                 self.invalid.append((str(sample.key_expr), payload, str(e)))
+
+    @property
+    def statuses(self) -> list[Status]:
+        """The statuses received so far (the latest few thousand), oldest first."""
+        self._drain()
+        return list(self._statuses)
 
     def wait_status(self, predicate: Callable[[Status], bool] = lambda s: True,
                     timeout_s: float | None = None) -> Status:
         """The latest status that satisfies `predicate` among those received since this client's last `ctl/*`
         request, waiting (bounded) for one. The node publishes one while answering each request, and at least once
-        a second otherwise. (`statuses` holds the latest received, oldest first.)"""
+        a second otherwise."""
         timeout_s = self.timeout_s if timeout_s is None else timeout_s
         deadline = time.monotonic() + timeout_s
         while True:
             self._drain()
-            for s in reversed(self.statuses[self._mark:]):
+            for s in reversed(self._statuses[self._mark:]):
                 if predicate(s):
                     return s
             if time.monotonic() >= deadline:
-                last = self.statuses[-1:] or None
+                last = self._statuses[-1:] or None
                 raise TimeoutError(f"no matching status within {timeout_s} s (last: {last})")
             time.sleep(0.01)
 
