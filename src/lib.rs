@@ -8,6 +8,7 @@
 //! - [`record`]: MCAP recording, reading and replay (`--drive`);
 //! - `bus` (feature `bus`, on by default): the zenoh node;
 //! - [`run`]: driving a flume to an end time with outputs (CSV, summary) and progress, for the CLI;
+//! - [`vtk`]: particle snapshots for ParaView (`.vtu` files and their `.pvd` time series), outside the core;
 //! - [`studies`]: speed against accuracy over resolutions and methods (`sweep`), a target error instead of a
 //!   spacing (`accuracy`), where methods fail (`stability`), throughput (`bench`, `nnps_bench`), with their charts.
 
@@ -24,4 +25,5 @@ pub mod run;
 pub mod scene;
 pub mod sph;
 pub mod studies;
+pub mod vtk;
 pub mod wire;

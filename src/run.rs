@@ -294,6 +294,17 @@ impl RowSink for () {
     }
 }
 
+/// Several sinks, shown every row in turn (e.g. `--record` and `--snapshots`); each is finished.
+impl RowSink for Vec<&mut dyn RowSink> {
+    fn row(&mut self, scene: &Scene, flume: &Flume) -> Result<(), String> {
+        self.iter_mut().try_for_each(|s| s.row(scene, flume))
+    }
+    fn finish(&mut self, flume: &Flume) -> Result<(), String> {
+        let results: Vec<_> = self.iter_mut().map(|s| s.finish(flume)).collect();
+        results.into_iter().collect()
+    }
+}
+
 fn io(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
     move |source| RunError::Io {
         path: path.to_path_buf(),

@@ -55,6 +55,7 @@ fn node_of(
             },
             record,
             record_particles_s: Some(0.1),
+            snapshots: None,
             start_paused: paused,
             status_every: Duration::from_millis(200),
         },

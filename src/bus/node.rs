@@ -16,6 +16,7 @@ use super::keys::Keys;
 use crate::cosim::Component;
 use crate::record::Recorder;
 use crate::scene::Scene;
+use crate::vtk::{ParticleSeries, CLI_OPTIONS};
 use crate::wire::{
     parse_command, ControlEvent, ControlReply, GaugesMsg, Mode, RejectedMsg, SceneInfo, StatusMsg,
     StepRequest, Topic, WallLoadsMsg, MAX_COMMAND_BYTES,
@@ -41,6 +42,8 @@ pub struct NodeOptions {
     pub record: Option<PathBuf>,
     /// Record the particles every this many seconds of simulated time.
     pub record_particles_s: Option<f64>,
+    /// Particles for ParaView (`serve --snapshots S --out DIR`): the folder and S.
+    pub snapshots: Option<(PathBuf, f64)>,
     /// Free and real-time modes: wait for `ctl/resume` before advancing.
     pub start_paused: bool,
     /// Publish `status` at least this often (wall time) when idle.
@@ -71,6 +74,7 @@ struct Sim {
     last_error: Option<String>,
     dropped: Arc<AtomicU64>,
     recorder: Option<Recorder>,
+    snapshots: Option<ParticleSeries>,
     session: zenoh::Session,
     pub_gauges: zenoh::pubsub::Publisher<'static>,
     pub_loads: zenoh::pubsub::Publisher<'static>,
@@ -100,6 +104,10 @@ impl Node {
                 o.mode.name(),
                 o.record_particles_s,
             )?),
+            None => None,
+        };
+        let snapshots = match &o.snapshots {
+            Some((dir, every)) => Some(ParticleSeries::create(dir, *every, CLI_OPTIONS)?),
             None => None,
         };
         let config = zenoh_config(&o.net)?;
@@ -184,6 +192,7 @@ impl Node {
             last_error: None,
             dropped,
             recorder,
+            snapshots,
             session,
             pub_gauges,
             pub_loads,
@@ -222,6 +231,7 @@ impl Node {
 impl Sim {
     fn run(&mut self, rx: mpsc::Receiver<Inbound>) -> Result<(), String> {
         self.publish_outputs();
+        self.snapshot_if_due();
         self.publish_status();
         loop {
             // Everything that has arrived, in order, before advancing.
@@ -392,6 +402,10 @@ impl Sim {
             "reset" => {
                 self.event("reset");
                 self.c.reset();
+                if let Some(s) = self.snapshots.as_mut() {
+                    s.new_episode();
+                }
+                self.snapshot_if_due();
                 self.finished = false;
                 self.origin = None;
                 self.lag_s = 0.0;
@@ -458,8 +472,18 @@ impl Sim {
                 self.last_error = Some(e);
             }
         }
+        self.snapshot_if_due();
         if self.mode != Mode::Lockstep || self.last_status.elapsed() >= self.status_every {
             self.publish_status();
+        }
+    }
+
+    /// A particle snapshot if one is due (a write failure is the node's last error; it keeps serving).
+    fn snapshot_if_due(&mut self) {
+        if let Some(s) = self.snapshots.as_mut() {
+            if let Err(e) = s.if_due(self.c.flume()) {
+                self.last_error = Some(format!("--snapshots: {e}"));
+            }
         }
     }
 

@@ -111,6 +111,11 @@ pub struct RunArgs {
     /// another scene or version, or a damaged one, is refused with the reason (exit code 2).
     #[arg(long, value_name = "FILE", conflicts_with = "record")]
     pub resume: Option<PathBuf>,
+    /// Particles for ParaView every SECONDS of simulated time (taken at the first output row at or after each
+    /// multiple): DIR/particles/NNNNNN.vtu and the time series DIR/particles.pvd (open it in ParaView; z is the
+    /// flume's vertical), the fixed walls and beach once in DIR/particles/boundary.vtu. See docs/paraview.md.
+    #[arg(long, value_name = "SECONDS")]
+    pub snapshots: Option<f64>,
 }
 
 // Read only by the bus build; the build without zenoh refuses `serve` before looking.
@@ -141,6 +146,19 @@ pub struct ServeArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Particles for ParaView every SECONDS of simulated time (after the first advance at or after each
+    /// multiple; a ctl/reset continues the series): DIR/particles/NNNNNN.vtu and DIR/particles.pvd, with DIR
+    /// from --out. See docs/paraview.md.
+    #[arg(long, value_name = "SECONDS")]
+    pub snapshots: Option<f64>,
+    /// Output directory of --snapshots (created if missing).
+    #[arg(
+        long,
+        value_name = "DIR",
+        default_value = "out",
+        requires = "snapshots"
+    )]
+    pub out: PathBuf,
     #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
     pub set: Vec<String>,
 }

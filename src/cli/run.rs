@@ -21,6 +21,7 @@ pub fn run(a: RunArgs) -> ExitCode {
         checkpoint_every,
         stop_at,
         resume,
+        snapshots,
     } = a;
     let loaded = sphflume::record::load_scene(&scene, &set, None);
     let (scene, info) = match (loaded, target_error.zip(sweep)) {
@@ -57,6 +58,21 @@ pub fn run(a: RunArgs) -> ExitCode {
             return fail(format_args!("{name}: {v} s is not a time ≥ 0"), 2);
         }
     }
+    // Set up before the run, so a bad interval or an unwritable folder is refused (exit code 2) up front.
+    let mut series = match snapshots {
+        None => None,
+        Some(every) => {
+            use sphflume::vtk::ParticleSeries;
+            let open = match resume {
+                Some(_) => ParticleSeries::resume,
+                None => ParticleSeries::create,
+            };
+            match open(&out, every, sphflume::vtk::CLI_OPTIONS) {
+                Ok(s) => Some(s),
+                Err(e) => return fail(e, 2),
+            }
+        }
+    };
     let control = sphflume::run::RunControl {
         checkpoint,
         checkpoint_every_s: checkpoint_every,
@@ -79,9 +95,15 @@ pub fn run(a: RunArgs) -> ExitCode {
         Err(code) => return code,
     };
     let progress = !quiet && std::io::IsTerminal::is_terminal(&std::io::stderr());
-    let result = pool.install(|| match recorder.as_mut() {
-        Some(r) => sphflume::run::run_scene_controlled(&scene, &out, progress, r, control),
-        None => sphflume::run::run_scene_controlled(&scene, &out, progress, &mut (), control),
+    let result = pool.install(|| {
+        let mut sinks: Vec<&mut dyn sphflume::run::RowSink> = Vec::new();
+        if let Some(r) = recorder.as_mut() {
+            sinks.push(r);
+        }
+        if let Some(s) = series.as_mut() {
+            sinks.push(s);
+        }
+        sphflume::run::run_scene_controlled(&scene, &out, progress, &mut sinks, control)
     });
     if let Some(p) = &record {
         outln!("recording: {}", p.display());
@@ -116,6 +138,13 @@ pub fn run(a: RunArgs) -> ExitCode {
             }
             outln!("results: {}", out.join("series.csv").display());
             outln!("summary: {}", out.join("summary.json").display());
+            if let Some(s) = &series {
+                outln!(
+                    "particles: {} ({} snapshots; open it in ParaView)",
+                    s.pvd_path().display(),
+                    s.times().len()
+                );
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

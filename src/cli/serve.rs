@@ -32,6 +32,7 @@ pub fn serve(a: ServeArgs) -> ExitCode {
         net,
         record: a.record.clone(),
         record_particles_s: a.record_particles,
+        snapshots: a.snapshots.map(|s| (a.out.clone(), s)),
         start_paused: a.start_paused,
         status_every: std::time::Duration::from_secs(1),
     };
