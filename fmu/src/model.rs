@@ -20,6 +20,7 @@ use sphflume::cosim::Component;
 use sphflume::scene::Scene;
 use sphflume::sph::paddle::PaddleCommand;
 use sphflume::sph::Short;
+use sphflume::vtk::{OptionNames, ParticleSeries};
 use std::path::{Path, PathBuf};
 
 /// File name of the packaged scene inside `resources/`.
@@ -47,7 +48,15 @@ pub struct Params {
     pub scene_overrides: String,
     pub dx_m: f64,
     pub output_interval_s: f64,
+    pub snapshots_dir: String,
+    pub snapshots_interval_s: f64,
 }
+
+/// The snapshot parameters, as messages name them.
+const SNAPSHOT_OPTIONS: OptionNames = OptionNames {
+    interval: "snapshots_interval_s",
+    dir: "snapshots_dir",
+};
 
 /// Inputs and what the last step left.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -67,6 +76,8 @@ pub struct Model {
     pub params: Params,
     pub dynamic: Dynamic,
     component: Option<Component>,
+    /// The ParaView snapshots of the built component, if `snapshots_dir` names a folder.
+    series: Option<ParticleSeries>,
     /// Output grid (s) of the built component.
     grid_s: f64,
     warned_ignored_inputs: bool,
@@ -117,6 +128,7 @@ impl Model {
             },
             packaged,
             component: None,
+            series: None,
             grid_s: 0.0,
             warned_ignored_inputs: false,
             warnings: Vec::new(),
@@ -189,6 +201,19 @@ impl Model {
             } else {
                 scene.output_interval_s
             };
+            let p = &self.params;
+            self.series = match p.snapshots_dir.as_str() {
+                "" => None,
+                dir => {
+                    let every = if p.snapshots_interval_s > 0.0 {
+                        p.snapshots_interval_s
+                    } else {
+                        self.grid_s
+                    };
+                    let s = ParticleSeries::create(Path::new(dir), every, SNAPSHOT_OPTIONS);
+                    Some(s.map_err(Fault::Error)?)
+                }
+            };
             self.component = Some(Component::new(scene));
         }
         Ok(self.component.as_mut().expect("built above"))
@@ -197,6 +222,7 @@ impl Model {
     fn parameter_changed(&mut self) -> R<()> {
         // Parameters are only settable before the first step (the layer checks); a change rebuilds the flume.
         self.component = None;
+        self.series = None;
         Ok(())
     }
 
@@ -209,19 +235,23 @@ impl Model {
             ));
         }
         match role {
-            Role::Dx | Role::OutputInterval => {
+            Role::Dx | Role::OutputInterval | Role::SnapshotsInterval => {
                 if value < 0.0 {
                     return err(format!(
-                        "{} = {}: must be ≥ 0 (0: the scene's)",
+                        "{} = {}: must be ≥ 0 (0: {})",
                         self.name(vr),
-                        Short(value)
+                        Short(value),
+                        match role {
+                            Role::SnapshotsInterval => "every point of the output grid",
+                            _ => "the scene's",
+                        }
                     ));
                 }
-                if role == Role::Dx {
-                    self.params.dx_m = value;
-                } else {
-                    self.params.output_interval_s = value;
-                }
+                *match role {
+                    Role::Dx => &mut self.params.dx_m,
+                    Role::OutputInterval => &mut self.params.output_interval_s,
+                    _ => &mut self.params.snapshots_interval_s,
+                } = value;
                 self.parameter_changed()
             }
             Role::PaddlePosition => {
@@ -278,6 +308,7 @@ impl Model {
         match self.role(vr, Type::String)? {
             Role::Scene => self.params.scene = value.to_string(),
             Role::SceneOverrides => self.params.scene_overrides = value.to_string(),
+            Role::SnapshotsDir => self.params.snapshots_dir = value.to_string(),
             _ => return err(format!("{} cannot be set", self.name(vr))),
         }
         self.parameter_changed()
@@ -308,6 +339,7 @@ impl Model {
         match role {
             Role::Dx => out.push(self.params.dx_m),
             Role::OutputInterval => out.push(self.params.output_interval_s),
+            Role::SnapshotsInterval => out.push(self.params.snapshots_interval_s),
             Role::PaddlePosition => out.push(self.dynamic.x_m),
             Role::PaddleVelocity => out.push(self.dynamic.u_m_s),
             _ => {
@@ -351,6 +383,7 @@ impl Model {
         match self.role(vr, Type::String)? {
             Role::Scene => Ok(self.params.scene.clone()),
             Role::SceneOverrides => Ok(self.params.scene_overrides.clone()),
+            Role::SnapshotsDir => Ok(self.params.snapshots_dir.clone()),
             _ => unreachable!("every string role is handled"),
         }
     }
@@ -436,6 +469,13 @@ impl Model {
             );
         }
         let c = self.component.as_mut().expect("built above");
+        let series = &mut self.series;
+        // A snapshot at each time the flume lands on, if one is due (the first step's start included).
+        let mut snap = |c: &Component| match series.as_mut().map(|s| s.if_due(c.flume())) {
+            Some(Err(e)) => err(format!("snapshots_dir: {e}")),
+            _ => Ok(()),
+        };
+        snap(c)?;
         let mut result = Ok(());
         if grid > 0.0 {
             // Land on every grid point k·grid strictly inside the step (not within a sliver of its end).
@@ -450,12 +490,16 @@ impl Model {
                         result = Err(e);
                         break;
                     }
+                    snap(c)?;
                 }
                 k += 1;
             }
         }
         if result.is_ok() {
             result = c.advance_to(end).map(|_| ());
+            if result.is_ok() {
+                snap(c)?;
+            }
         }
         result.map_err(|e| {
             Fault::Discard(format!(
@@ -483,6 +527,10 @@ impl Model {
         }
         self.component = Some(s.component.clone());
         self.dynamic = s.dynamic;
+        // The snapshots after the restored time are dropped: the series follows the flume back.
+        if let Some(series) = self.series.as_mut() {
+            series.rewind(s.component.time());
+        }
         Ok(())
     }
 

@@ -54,6 +54,10 @@ pub enum Role {
     Dx,
     /// Output grid (s); 0: the scene's `run.output_interval_s`.
     OutputInterval,
+    /// Folder of the ParaView snapshots (`particles.pvd`, `particles/`); empty: none.
+    SnapshotsDir,
+    /// Simulated time between snapshots (s); 0: the output grid.
+    SnapshotsInterval,
     PaddlePosition,
     PaddleVelocity,
     /// The scene's probe with this index.
@@ -100,6 +104,8 @@ pub const VR_SCENE: u32 = 1;
 pub const VR_SCENE_OVERRIDES: u32 = 2;
 pub const VR_DX: u32 = 3;
 pub const VR_OUTPUT_INTERVAL: u32 = 4;
+pub const VR_SNAPSHOTS_DIR: u32 = 5;
+pub const VR_SNAPSHOTS_INTERVAL: u32 = 6;
 pub const VR_PADDLE_POSITION: u32 = 10;
 pub const VR_PADDLE_VELOCITY: u32 = 11;
 pub const VR_PADDLE_POSITION_ACTUAL: u32 = 12;
@@ -207,6 +213,30 @@ pub fn variables(scene: &Scene) -> Result<Vec<Var>, String> {
              as sphflume run does, and a blow-up reports the last grid time reached as lastSuccessfulTime; \
              0: the scene's run.output_interval_s",
             Role::OutputInterval,
+        ),
+        var(
+            "snapshots_dir",
+            VR_SNAPSHOTS_DIR,
+            Parameter,
+            Fixed,
+            Type::String,
+            None,
+            Some(""),
+            "Folder for particle snapshots that ParaView opens (particles.pvd and particles/NNNNNN.vtu, as \
+             sphflume run --snapshots writes; created if missing); empty: none",
+            Role::SnapshotsDir,
+        ),
+        var(
+            "snapshots_interval_s",
+            VR_SNAPSHOTS_INTERVAL,
+            Parameter,
+            Fixed,
+            Type::Real,
+            Some(Unit::Second),
+            Some("0"),
+            "With snapshots_dir: simulated time between particle snapshots, taken at the first grid point or \
+             communication point at or after each multiple; 0: every point of the output grid",
+            Role::SnapshotsInterval,
         ),
         var(
             "paddle_position",

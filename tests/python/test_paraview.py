@@ -117,6 +117,20 @@ def test_run_snapshots_open_in_vtk_with_every_field_at_every_interval(tmp_path):
     assert (plain / "series.csv").read_bytes() == (out / "series.csv").read_bytes()
 
 
+
+def test_a_resumed_run_continues_the_series_byte_for_byte(tmp_path):
+    whole, parts = tmp_path / "whole", tmp_path / "parts"
+    assert run(BEACH, whole, "--snapshots", "0.04").returncode == 0
+    ck = tmp_path / "run.ck"
+    r = run(BEACH, parts, "--snapshots", "0.04", "--checkpoint", str(ck), "--stop-at", "0.09")
+    assert r.returncode == 0, r.stderr
+    assert [t for t, _, _ in snapshots(parts)] == pytest.approx([0.0, 0.04, 0.08], abs=1e-12)
+    r = run(BEACH, parts, "--snapshots", "0.04", "--resume", str(ck))
+    assert r.returncode == 0, r.stderr
+    assert (parts / "particles.pvd").read_bytes() == (whole / "particles.pvd").read_bytes()
+    for f in (whole / "particles").iterdir():
+        assert (parts / "particles" / f.name).read_bytes() == f.read_bytes(), f.name
+
 def test_paddle_particles_move_in_the_snapshots(tmp_path):
     out = tmp_path / "out"
     r = run(FMU_SCENE, out, "--set", GORING, "--set", "sph.dx_m=0.02", "--set", "run.end_time_s=0.5",
@@ -186,3 +200,40 @@ def test_serve_writes_snapshots_and_a_reset_continues_the_series(tmp_path):
     times = [t for t, _, _ in snapshots(out)]
     # 0, 0.04, 0.08 in the first episode; after the reset its t = 0 takes the next time due, 0.12.
     assert times == pytest.approx([0.0, 0.04, 0.08, 0.12], abs=1e-12)
+
+
+@pytest.mark.parametrize("version", ["fmi2", "fmi3"])
+def test_the_fmu_writes_snapshots_when_a_folder_is_named(version, tmp_path):
+    from fmpy import simulate_fmu
+    from test_fmu import fmu_path
+    out = tmp_path / "fmu-out"
+    r = simulate_fmu(fmu_path(version), stop_time=0.2, output_interval=0.02, output=["status"],
+                     start_values={"snapshots_dir": str(out), "snapshots_interval_s": 0.05,
+                                   "scene_overrides": GORING, "dx_m": 0.02})
+    assert (r["status"] == 0).all()
+    series = snapshots(out)
+    # Taken on the scene's 0.01 s output grid inside the 0.02 s communication steps.
+    assert [t for t, _, _ in series] == pytest.approx([0.0, 0.05, 0.1, 0.15, 0.2], abs=1e-9)
+    n = len(series[0][1]) + len(read_vtu(out / "particles" / "boundary.vtu")[1]["id"])
+    check_particles(series, out / "particles" / "boundary.vtu", n)
+    # Off by default: no folder named, nothing written.
+    before = set(tmp_path.iterdir())
+    simulate_fmu(fmu_path(version), stop_time=0.02, output_interval=0.02, output=["status"],
+                 start_values={"scene_overrides": GORING, "dx_m": 0.02})
+    assert set(tmp_path.iterdir()) == before
+
+
+@pytest.mark.parametrize("version", ["fmi2", "fmi3"])
+def test_the_fmu_refuses_bad_snapshot_parameters_naming_them(version, tmp_path, capfd):
+    import fmpy
+    from fmpy import simulate_fmu
+    from test_fmu import fmu_path
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    for values, name in [({"snapshots_interval_s": -0.1}, "snapshots_interval_s"),
+                         ({"snapshots_dir": str(blocker / "out")}, "snapshots_dir")]:
+        with pytest.raises(fmpy.fmi1.FMICallException):
+            simulate_fmu(fmu_path(version), stop_time=0.02, output_interval=0.02, output=["status"],
+                         start_values={"scene_overrides": GORING, "dx_m": 0.02, **values})
+        logged = capfd.readouterr().out
+        assert name in logged and "panicked" not in logged, logged
