@@ -37,7 +37,7 @@ pub const LEGEND: &str =
                           (fluid), 0 left, 1 bed, 2 right, 3 paddle, 4 beach";
 
 /// Which fields a file carries: the snapshots all of them, the static boundary its geometry only (its pressure
-/// and density change with time; they are in the snapshots' paddle particles and the probes).
+/// and density change with time: the scene's pressure and load probes measure them).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Fields {
     All,
