@@ -18,7 +18,7 @@ if [ -e ../shared ]; then
   echo "clone check: $tmp/shared exists" >&2
   exit 1
 fi
-export CARGO_TARGET_DIR="$root/target"
+export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target}"
 echo "== from a copy in $tmp/sphflume: the README's run command"
 cargo run --locked -- run examples/scenes/dam_break_zheng2012.toml --out out/dam_break --quiet
 for f in series.csv summary.json plots/surge_front.svg plots/surge_front.png reference/front.csv; do
