@@ -4,7 +4,7 @@
 
 use crate::sph::{
     Activity, BoundaryMethod, DensityDiffusion, FreeSurfaceRule, Integrator, KernelKind,
-    PaddleMotion, ParticleShifting, TimeStepControl, WallId,
+    PaddleMotion, PairFormulation, ParticleShifting, TimeStepControl, WallId,
 };
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -76,6 +76,8 @@ pub struct SphSpec {
     /// Laminar kinematic viscosity ν (m²/s; the seed writes 1e-6 "kg m⁻¹ s⁻¹", a kinematic viscosity is m²/s).
     /// Default 1e-6 (water).
     pub kinematic_viscosity_m2_s: f64,
+    /// The pair terms of momentum and continuity: standard WCSPH or a Riemann solver. Default monaghan1992.
+    pub formulation: PairFormulation,
     /// Density diffusion. Default fourtakas2019 with δ = 0.1.
     pub density_diffusion: DensityDiffusion,
     /// Free-surface rule. Default koshizuka1996 with β = 0.98.
@@ -117,6 +119,7 @@ impl Default for SphSpec {
             gravity_m_s2: [0.0, -9.81],
             artificial_viscosity_alpha: 0.01,
             kinematic_viscosity_m2_s: 1e-6,
+            formulation: PairFormulation::default(),
             density_diffusion: DensityDiffusion::default(),
             free_surface: FreeSurfaceRule::default(),
             boundary: BoundaryMethod::default(),

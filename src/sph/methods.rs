@@ -45,6 +45,40 @@ impl Default for DensityDiffusion {
     }
 }
 
+/// How a pair of particles exchanges momentum and mass: the pressure term of the momentum equation and the
+/// continuity equation (the dissipation that comes with them).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema, Default)]
+#[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
+pub enum PairFormulation {
+    /// Standard WCSPH (Monaghan 1992, Annu. Rev. Astron. Astrophys. 30:543; 1994, J. Comput. Phys. 110:399):
+    /// `dv_a/dt = −Σ_b m_b (p_a/ρ_a² + p_b/ρ_b²) ∇_a W_ab`, `dρ_a/dt = Σ_b m_b v_ab·∇_a W_ab`; its dissipation is
+    /// the artificial viscosity and the density diffusion.
+    #[default]
+    Monaghan1992,
+    /// Riemann-solver WCSPH with a low-dissipation limiter (Zhang, Hu & Adams 2017, J. Comput. Phys.
+    /// 335:605–620): each pair is a one-dimensional Riemann problem along its line, left state a, right state b
+    /// (`U = v·e_ab`, e_ab from a to b), solved by the linearised (acoustic) solver with ρ̄ = (ρ_a + ρ_b)/2 and
+    /// c̄ = c0: `P* = (p_a + p_b)/2 + ½ β ρ̄ (U_a − U_b)`, β = min(η max(U_a − U_b, 0), c̄), and
+    /// `U* = (U_a + U_b)/2 + (p_a − p_b)/(2 ρ̄ c̄)`. Then `dv_a/dt = −2 Σ_b m_b P*/(ρ_a ρ_b) ∇_a W_ab` and
+    /// `dρ_a/dt = 2 ρ_a Σ_b (m_b/ρ_b) (v_a − v*)·∇_a W_ab`, v* having U* along the line. The limiter leaves
+    /// expanding pairs undissipated and caps the dissipation of compressing ones at the acoustic impedance, so the
+    /// impact of a front on a wall is damped in proportion to the approach speed, not to c0. A wall particle is
+    /// the right state with the wall's mirrored velocity (2 u_w − v_a) and its own pressure and density (Adami
+    /// et al.'s extrapolation under `wall_pressure = "adami2012"`); as in the authors' code (SPHinXsys), its
+    /// velocity jump and dissipation are along the wall's normal, so water sliding along a wall is not braked.
+    /// Cost: about that of the standard pairs (the steps are set by c0 either way). The artificial viscosity and
+    /// the density diffusion, when the scene keeps them, still add: the Buchner scene turns δ-SPH off with it.
+    ZhangHuAdams2017 {
+        /// Limiter coefficient η (dimensionless, ≥ 0; 0: no dissipation). Default 3, the paper's.
+        #[serde(default = "default_riemann_eta")]
+        eta: f64,
+    },
+}
+
+fn default_riemann_eta() -> f64 {
+    3.0
+}
+
 /// Free-surface treatment.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]

@@ -26,6 +26,8 @@ pub struct Params {
     pub artificial_viscosity_alpha: f64,
     /// Laminar kinematic viscosity ν (m²/s), Lo & Shao (2002) form.
     pub kinematic_viscosity_m2_s: f64,
+    /// The pair terms of momentum and continuity.
+    pub formulation: PairFormulation,
     pub density_diffusion: DensityDiffusion,
     pub free_surface: FreeSurfaceRule,
     pub boundary: BoundaryMethod,

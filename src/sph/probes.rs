@@ -432,7 +432,7 @@ impl Flume {
         let nb = ps.n_boundary;
         let m = self.params().particle_mass();
         // The pair loop's view of the current state, made for the pairs needed only (sensors read it every step).
-        let st = |i: usize| crate::sph::pair::packed(ps, i);
+        let st = |i: usize| self.pair_state(i);
         let (mut fx, mut fy) = (0.0, 0.0);
         for b in (0..nb).filter(|&b| ps.boundary_wall[b] == wall && keep(b)) {
             let sb = st(b);

@@ -6,8 +6,8 @@ use super::field::FieldCheck;
 use crate::scene::error::SceneError;
 use crate::scene::schema::SphSpec;
 use crate::sph::{
-    Activity, BoundaryMethod, DensityDiffusion, FreeSurfaceRule, Params, ParticleShifting, Tank,
-    TimeStepControl,
+    Activity, BoundaryMethod, DensityDiffusion, FreeSurfaceRule, PairFormulation, Params,
+    ParticleShifting, Tank, TimeStepControl,
 };
 
 /// What the method's own checks resolve and the later sections build on.
@@ -59,6 +59,11 @@ pub(super) fn method(chk: FieldCheck, s: &SphSpec) -> Result<Method, SceneError>
             ));
         }
         _ => {}
+    }
+    if let PairFormulation::ZhangHuAdams2017 { eta } = s.formulation {
+        if !(eta.is_finite() && eta >= 0.0) {
+            return Err(chk.bad("sph.formulation.eta", format!("must be ≥ 0, got {eta}")));
+        }
     }
     if let ParticleShifting::Lind2012 { coefficient, .. } = s.particle_shifting {
         if !(coefficient > 0.0 && coefficient <= 10.0) {
@@ -230,6 +235,7 @@ pub(super) fn params(
         gravity_m_s2: s.gravity_m_s2,
         artificial_viscosity_alpha: s.artificial_viscosity_alpha,
         kinematic_viscosity_m2_s: s.kinematic_viscosity_m2_s,
+        formulation: s.formulation,
         density_diffusion: s.density_diffusion,
         free_surface: s.free_surface,
         boundary: s.boundary,

@@ -5,8 +5,11 @@
 use super::Flume;
 use crate::sph::eos::tait_pressure;
 use crate::sph::paddle::{PaddleDrive, PaddleState};
+use crate::sph::pair::{packed, PairState};
+use crate::sph::params::WallId;
 use crate::sph::particles::ParticleKind;
 use rayon::prelude::*;
+use std::f64::consts::FRAC_1_SQRT_2;
 
 impl Flume {
     /// Note the paddle's particles, their rest abscissae and how far each moves per metre of X.
@@ -140,6 +143,43 @@ impl Flume {
         }
         for i in 0..nb {
             ps.rho[i] = self.params.density_at(ps.p[i]);
+        }
+    }
+
+    /// The unit normal of boundary particle `i`'s wall, out of the fluid into the wall: what the Riemann pairs
+    /// ([`crate::sph::PairFormulation::ZhangHuAdams2017`]) take as the wall's direction. The bed's corner
+    /// blocks (beyond either end wall) take the diagonal.
+    pub(super) fn wall_normal(&self, i: usize) -> [f64; 2] {
+        let tank = &self.geometry.tank;
+        let (x, y) = (self.ps.x[i], self.ps.y[i]);
+        match self.ps.boundary_wall[i] {
+            WallId::Bed if y < 0.0 && x < 0.0 => [-FRAC_1_SQRT_2, -FRAC_1_SQRT_2],
+            WallId::Bed if y < 0.0 && x > tank.length_m => [FRAC_1_SQRT_2, -FRAC_1_SQRT_2],
+            WallId::Beach => {
+                let t = tank.beach.map_or(0.0, |b| b.tan_beta);
+                let norm = (1.0 + t * t).sqrt();
+                [t / norm, -1.0 / norm]
+            }
+            w => w.outward_normal(),
+        }
+    }
+
+    /// Particle i as the pair loop sees it: [`packed`], with its wall's normal in the density-gradient slot of a
+    /// boundary particle when the pairs are Riemann pairs (which read it there).
+    pub(crate) fn pair_state(&self, i: usize) -> PairState {
+        let mut s = packed(&self.ps, i);
+        if self.model.riemann() && i < self.ps.n_boundary {
+            s.grad_rho = self.wall_normal(i).map(|c| c as f32);
+        }
+        s
+    }
+
+    /// [`Flume::pair_state`] for every boundary particle of the packed state (Riemann pairs only).
+    pub(super) fn pack_wall_normals(&mut self) {
+        if self.model.riemann() {
+            for i in 0..self.ps.n_boundary {
+                self.packed[i].grad_rho = self.wall_normal(i).map(|c| c as f32);
+            }
         }
     }
 }

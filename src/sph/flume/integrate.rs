@@ -11,6 +11,7 @@ impl Flume {
     /// Pack the current state and compute the rates from it.
     pub(super) fn rates(&mut self) -> RateStats {
         pack(&self.ps, &mut self.packed);
+        self.pack_wall_normals();
         if self.model.needs_density_gradients() {
             self.model.density_gradients(
                 &self.ps,

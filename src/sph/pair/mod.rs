@@ -12,6 +12,8 @@ mod gather;
 mod model;
 mod row;
 mod state;
+#[cfg(test)]
+mod tests;
 
 pub use model::PairModel;
 pub use row::{PairTerms, ShiftSums};

@@ -1,7 +1,7 @@
 //! The pair loop's constants ([`PairModel`]), resolved once from the validated [`Params`].
 
 use crate::sph::kernel::Kernel;
-use crate::sph::methods::{BoundaryMethod, DensityDiffusion};
+use crate::sph::methods::{BoundaryMethod, DensityDiffusion, PairFormulation};
 use crate::sph::params::Params;
 
 /// Constants of the pair loop, resolved once from [`Params`].
@@ -32,6 +32,10 @@ pub struct PairModel {
     pub(super) boundary_continuity: bool,
     /// Whether the pair loop has viscosity terms: a scene with α = 0 and ν = 0 gets one without them.
     pub(super) viscous: bool,
+    /// The pair terms from a Riemann solver (Zhang, Hu & Adams 2017) instead of Monaghan's.
+    pub(super) riemann: bool,
+    /// Their limiter coefficient η (0 unless `riemann`).
+    pub(super) riemann_eta: f64,
 }
 
 impl PairModel {
@@ -55,6 +59,10 @@ impl PairModel {
             BoundaryMethod::MirrorParticles { .. } => n_repulsive,
             BoundaryMethod::DynamicBoundary { .. } => 0,
         };
+        let (riemann, riemann_eta) = match params.formulation {
+            PairFormulation::Monaghan1992 => (false, 0.0),
+            PairFormulation::ZhangHuAdams2017 { eta } => (true, eta),
+        };
         PairModel {
             kernel: Kernel::new(params.kernel, h),
             support_sq: 4.0 * h * h,
@@ -75,12 +83,20 @@ impl PairModel {
             boundary_continuity: params.boundary.boundary_continuity(),
             viscous: params.artificial_viscosity_alpha != 0.0
                 || params.kinematic_viscosity_m2_s != 0.0,
+            riemann,
+            riemann_eta,
         }
     }
 
     #[inline]
     pub fn kernel(&self) -> &Kernel {
         &self.kernel
+    }
+
+    /// Whether the pairs are Riemann pairs, which read each boundary particle's wall normal from its packed state.
+    #[inline]
+    pub fn riemann(&self) -> bool {
+        self.riemann
     }
 
     /// Whether the rates need [`PairModel::density_gradients`] first.

@@ -68,16 +68,21 @@ impl PairModel {
         state: impl Fn(usize) -> &'s PairState,
         n_boundary: usize,
     ) -> PairTerms {
-        match (self.viscous, self.needs_density_gradients()) {
-            (true, true) => self.row_kernel::<true, true>(a, row, &state, n_boundary),
-            (true, false) => self.row_kernel::<true, false>(a, row, &state, n_boundary),
-            (false, true) => self.row_kernel::<false, true>(a, row, &state, n_boundary),
-            (false, false) => self.row_kernel::<false, false>(a, row, &state, n_boundary),
+        let s = &state;
+        match (self.viscous, self.needs_density_gradients(), self.riemann) {
+            (true, true, false) => self.row_kernel::<true, true, false>(a, row, s, n_boundary),
+            (true, false, false) => self.row_kernel::<true, false, false>(a, row, s, n_boundary),
+            (false, true, false) => self.row_kernel::<false, true, false>(a, row, s, n_boundary),
+            (false, false, false) => self.row_kernel::<false, false, false>(a, row, s, n_boundary),
+            (true, true, true) => self.row_kernel::<true, true, true>(a, row, s, n_boundary),
+            (true, false, true) => self.row_kernel::<true, false, true>(a, row, s, n_boundary),
+            (false, true, true) => self.row_kernel::<false, true, true>(a, row, s, n_boundary),
+            (false, false, true) => self.row_kernel::<false, false, true>(a, row, s, n_boundary),
         }
     }
 
     #[inline(always)]
-    fn row_kernel<'s, const VISCOUS: bool, const RENORM: bool>(
+    fn row_kernel<'s, const VISCOUS: bool, const RENORM: bool, const RIEMANN: bool>(
         &self,
         a: &PairState,
         row: &[u32],
@@ -86,16 +91,22 @@ impl PairModel {
     ) -> PairTerms {
         let k = self.kernel;
         match k.kind() {
-            KernelKind::CubicSpline => {
-                row_sum::<VISCOUS, RENORM, _, _>(self, a, row, state, n_boundary, &|r, ir| {
-                    k.f_cubic(r, ir)
-                })
-            }
-            KernelKind::WendlandC2 => {
-                row_sum::<VISCOUS, RENORM, _, _>(self, a, row, state, n_boundary, &|r, _| {
-                    k.f_wendland(r)
-                })
-            }
+            KernelKind::CubicSpline => row_sum::<VISCOUS, RENORM, RIEMANN, _, _>(
+                self,
+                a,
+                row,
+                state,
+                n_boundary,
+                &|r, ir| k.f_cubic(r, ir),
+            ),
+            KernelKind::WendlandC2 => row_sum::<VISCOUS, RENORM, RIEMANN, _, _>(
+                self,
+                a,
+                row,
+                state,
+                n_boundary,
+                &|r, _| k.f_wendland(r),
+            ),
         }
     }
 
@@ -167,6 +178,30 @@ impl PairModel {
             m_fluid: [t[5], t[6], t[7]],
             grad_fluid: [[t[8], t[9]], [t[10], t[11]], [t[12], t[13]]],
         }
+    }
+}
+
+/// The linearised Riemann problem of one pair along its line (Zhang, Hu & Adams 2017, eqs. 12–16): left state a,
+/// right state b, `du` = U_a − U_b (> 0: approaching), ρ̄ and c̄ the pair's mean density and sound speed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Interface {
+    /// The interface pressure P* (Pa): the mean, plus [`Interface::dissipation`].
+    pub p_star: f64,
+    /// The limited dissipation `½ β ρ̄ (U_a − U_b)`, β = min(η max(U_a − U_b, 0), c̄) (Pa): zero for a pair that
+    /// separates.
+    pub dissipation: f64,
+    /// U* less the mean normal velocity (m/s): `(p_a − p_b) / (2 ρ̄ c̄)`.
+    pub u_star: f64,
+}
+
+#[inline(always)]
+pub fn riemann_interface(p_a: f64, p_b: f64, rho_bar: f64, du: f64, c: f64, eta: f64) -> Interface {
+    let beta = (eta * du.max(0.0)).min(c);
+    let dissipation = 0.5 * beta * rho_bar * du;
+    Interface {
+        p_star: 0.5 * (p_a + p_b) + dissipation,
+        dissipation,
+        u_star: (p_a - p_b) / (2.0 * rho_bar * c),
     }
 }
 
@@ -318,6 +353,7 @@ fn row_sum<
     's,
     const VISCOUS: bool,
     const RENORM: bool,
+    const RIEMANN: bool,
     S: Fn(usize) -> &'s PairState,
     K: Fn(f64, f64) -> f64,
 >(
@@ -329,12 +365,22 @@ fn row_sum<
     kernel_f: &K,
 ) -> PairTerms {
     let ga = [a.grad_rho[0] as f64, a.grad_rho[1] as f64];
+    // Riemann pairs read pressures, not p/ρ² (recovered to within rounding).
+    let p_a = a.p_over_rho2 * a.rho * a.rho;
     let mut acc = [[0.0f64; LANES]; 4];
     for chunk in row.chunks(LANES) {
         // One array per field (see `gather`: whole cache lines transposed where AVX2 is present). Padding lanes
         // hold particle a itself with no kind: dx = dy = 0 makes every one of their terms exactly zero.
         let mut b: Lanes = [[0.0f64; LANES]; field::COUNT];
-        gather::gather(a, chunk, state, n_boundary, m.n_repulsive, RENORM, &mut b);
+        gather::gather(
+            a,
+            chunk,
+            state,
+            n_boundary,
+            m.n_repulsive,
+            RENORM || RIEMANN,
+            &mut b,
+        );
         let r0_sq = m.r0 * m.r0;
         let hydro = if m.hydrostatic_diffusion {
             m.rho0_over_c0_sq
@@ -365,8 +411,39 @@ fn row_sum<
             } else {
                 a.rho - b[field::RHO][l] - hydro * (m.gravity[0] * dx + m.gravity[1] * dy)
             };
-            let drho = mf * vdotr
-                + b[field::FLUID][l] * m.diffusion * d * r2 * inv * mf * b[field::INV_RHO][l];
+            let diffusion =
+                b[field::FLUID][l] * m.diffusion * d * r2 * inv * mf * b[field::INV_RHO][l];
+            // Riemann pairs (Zhang, Hu & Adams 2017). A wall neighbour is the right state with the wall's
+            // mirrored velocity (2 u_w − v_a): its normal velocity jump is 2 (v_a − u_w)·n along the wall's normal
+            // n (carried in the density-gradient rows of boundary particles), and its dissipation acts along −n,
+            // so water sliding along a wall is not braked; in continuity the mirrored velocity doubles the
+            // kinematic term, and the wall's own pressure (hydrostatic under Adami's walls) enters U* as the
+            // fluid's does, so the fluid's truncated sum is completed at the wall.
+            let (drho, p_pair, wall_dissipation) = if RIEMANN {
+                let (rho_b, inv_rho_b) = (b[field::RHO][l], b[field::INV_RHO][l]);
+                let p_b = b[field::P_OVER_RHO2][l] * rho_b * rho_b;
+                let fluid = b[field::FLUID][l];
+                let wall = 1.0 - fluid;
+                let normal_jump = dvx * b[field::GRAD_RHO_X][l] + dvy * b[field::GRAD_RHO_Y][l];
+                let du = fluid * (-vdotr * inv_r) + wall * 2.0 * normal_jump;
+                let rho_bar = 0.5 * (a.rho + rho_b);
+                let s = riemann_interface(p_a, p_b, rho_bar, du, m.c0, m.riemann_eta);
+                // 2 ρ_a V_b (v_a − v*)·∇_a W_ab = ρ_a V_b f (k v_ab·r_ab + 2 r ΔU*), k = 1 (fluid), 2 (wall).
+                let v_b = mf * inv_rho_b;
+                let drho = a.rho * v_b * ((1.0 + wall) * vdotr + 2.0 * r * s.u_star);
+                let two_over = 2.0 * a.inv_rho * inv_rho_b;
+                (
+                    drho + diffusion,
+                    two_over * (s.p_star - wall * s.dissipation),
+                    wall * two_over * s.dissipation,
+                )
+            } else {
+                (
+                    mf * vdotr + diffusion,
+                    a.p_over_rho2 + b[field::P_OVER_RHO2][l],
+                    0.0,
+                )
+            };
             // Pressure and Monaghan's Π (approaching pairs only: min(μ, 0)), Lo & Shao laminar viscosity.
             // (μ also sets the viscous time-step limit, so it stays without viscosity.)
             let mu = m.h * vdotr * inv;
@@ -383,14 +460,18 @@ fn row_sum<
             };
             let fr = near * m.repulsion * (q4 * q4 * q4 - q4) * inv_r2_rep;
             acc[0][l] += drho;
+            if RIEMANN {
+                // A wall's dissipation along −n (mf < 0).
+                acc[1][l] += mf * wall_dissipation * r * b[field::GRAD_RHO_X][l];
+                acc[2][l] += mf * wall_dissipation * r * b[field::GRAD_RHO_Y][l];
+            }
             if VISCOUS {
-                let pij = a.p_over_rho2 + b[field::P_OVER_RHO2][l]
-                    - m.alpha * m.c0 * mu.min(0.0) * 2.0 * inv_rho_sum;
+                let pij = p_pair - m.alpha * m.c0 * mu.min(0.0) * 2.0 * inv_rho_sum;
                 let lam = mf * m.nu4 * r2 * inv * inv_rho_sum;
                 acc[1][l] += (fr - mf * pij) * dx + lam * dvx;
                 acc[2][l] += (fr - mf * pij) * dy + lam * dvy;
             } else {
-                let pij = a.p_over_rho2 + b[field::P_OVER_RHO2][l];
+                let pij = p_pair;
                 acc[1][l] += (fr - mf * pij) * dx;
                 acc[2][l] += (fr - mf * pij) * dy;
             }

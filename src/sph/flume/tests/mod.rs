@@ -8,6 +8,7 @@ mod boundary;
 mod check;
 mod integrate;
 mod neighbours;
+mod riemann;
 mod sensors;
 mod splash;
 mod state;
