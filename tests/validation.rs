@@ -89,7 +89,7 @@ fn buchner_missed(r: &cases::WallPressure) -> Vec<String> {
 
 /// Run: `cargo test --test validation -- --ignored buchner --nocapture`.
 #[test]
-#[ignore = "missed at dx = H/40 (2026-12-20): P1 arrival +4.5 %, first peak +180 %, first-impact impulse −107 %, plateau −33 %, second peak +19 %; P2 arrival −35 %, peak +102 %, impulse −49 % (docs/loads.md); about 75 s on 2 cores"]
+#[ignore = "missed at dx = H/40 with the Riemann pairs (2026-12-20): P1 arrival +5.9 %, first peak −40 %, first-impact impulse −69 %; P2 arrival −6.2 %, peak +56 %, impulse +10.8 % (plateau −5.2 % and second peak +1.8 % are met; docs/loads.md); about 75 s on 2 cores"]
 fn buchner_dam_break_wall_pressure() {
     let r = cases::wall_pressure(&shipped("dam_break_buchner2002.toml", &[]), reference_dir())
         .unwrap_or_else(|e| panic!("{e}"));
