@@ -43,6 +43,15 @@ pub(super) fn fluid_index_of_id(f: &Flume, id: u32) -> usize {
         .unwrap()
 }
 
+/// `f` run on a pool of `threads` threads: for the tests that results do not depend on the thread count.
+fn on_threads<R: Send>(threads: usize, f: impl FnOnce() -> R + Send) -> R {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
 fn same_bits(a: &Flume, b: &Flume) {
     assert_eq!(a.time().to_bits(), b.time().to_bits());
     let ((u, u_id), (v, v_id)) = (a.ps.fields().into_parts(), b.ps.fields().into_parts());

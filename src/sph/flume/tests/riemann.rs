@@ -1,7 +1,7 @@
 //! The Riemann pairs (Zhang, Hu & Adams 2017) in a flume: still water stays at rest and hydrostatic with either
 //! wall model, and a dam break is the same on one and two threads.
 
-use super::{same_bits, tank_scene, SMALL_DAM_BREAK};
+use super::{on_threads, same_bits, tank_scene, SMALL_DAM_BREAK};
 use crate::scene::Scene;
 use std::path::Path;
 
@@ -38,11 +38,7 @@ fn still_water_stays_at_rest_and_hydrostatic_with_riemann_pairs() {
 #[test]
 fn a_riemann_dam_break_is_the_same_on_one_and_two_threads() {
     let run = |threads| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
+        on_threads(threads, || {
             // dx = 0.004 m: 1,250 fluid particles, so the rates' pass is split between the threads.
             let text = format!("[run]\nend_time_s = 0.05\n{SMALL_DAM_BREAK}{RIEMANN}");
             let mut f = Scene::from_text(Path::new("t.toml"), &text, &["sph.dx_m=0.004".into()])

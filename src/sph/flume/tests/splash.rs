@@ -2,7 +2,7 @@
 //! and counted and the run goes on; past the scene's limit the run fails; crossing a wall or the bed stays a
 //! blow-up. The removal does not depend on the thread count and survives a snapshot.
 
-use super::{same_bits, small_dam_break};
+use super::{on_threads, same_bits, small_dam_break};
 use crate::sph::pair::RateStats;
 use crate::sph::{FailureKind, Flume, Stage, WallId};
 
@@ -153,11 +153,7 @@ fn past_an_open_end_fluid_is_removed_but_through_the_bed_it_is_a_blow_up() {
 fn removal_is_the_same_on_one_and_two_threads() {
     // Fine enough (over 8,192 fluid particles) that the checks' pass is split between the threads.
     let run = |threads| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
+        on_threads(threads, || {
             let wide = "fluid=[{width_m=0.2,height_m=0.2}]";
             let mut f = thrown(0.002, &[wide, "sph.max_lost_fraction=0.5"]);
             assert!(f.initial_fluid > 8192);
