@@ -8,6 +8,7 @@ mod boundary;
 mod check;
 mod integrate;
 mod neighbours;
+mod riemann;
 mod sensors;
 mod splash;
 mod state;
@@ -40,6 +41,15 @@ pub(super) fn fluid_index_of_id(f: &Flume, id: u32) -> usize {
     (f.ps.n_boundary..f.ps.len())
         .find(|&i| f.ps.id[i] == id)
         .unwrap()
+}
+
+/// `f` run on a pool of `threads` threads: for the tests that results do not depend on the thread count.
+fn on_threads<R: Send>(threads: usize, f: impl FnOnce() -> R + Send) -> R {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
 }
 
 fn same_bits(a: &Flume, b: &Flume) {
