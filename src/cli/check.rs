@@ -103,6 +103,7 @@ fn describe(s: &Scene) -> Vec<String> {
             num(p.rho0_kg_m3),
             num(p.gamma)
         ),
+        format!("  pair formulation: {}", words(&p.formulation)),
         format!("  walls: {}", words(&p.boundary)),
         format!("  density diffusion: {}", words(&p.density_diffusion)),
         format!("  free surface: {}", words(&p.free_surface)),
