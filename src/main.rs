@@ -21,6 +21,7 @@ fn main() -> ExitCode {
         Command::Bench(BenchCommand::Sph(a)) => cli::bench::sph(a),
         Command::Bench(BenchCommand::Nnps(a)) => cli::bench::nnps(a),
         Command::Chart(ChartCommand::Nnps(a)) => cli::bench::chart_nnps(a),
+        Command::Chart(ChartCommand::Sweep(a)) => cli::sweep::chart(a),
         Command::Plot(a) => cli::plot::plot(a),
     }
 }

@@ -362,6 +362,17 @@ pub struct BenchNnpsArgs {
 pub enum ChartCommand {
     /// Time of one neighbour search against N, log-log, every method (after the seed's Figure 2).
     Nnps(ChartNnpsArgs),
+    /// Draw DIR/sweep.svg again from DIR/sweep.json (e.g. after the chart's drawing changed), without running.
+    Sweep(ChartSweepArgs),
+}
+
+#[derive(clap::Args)]
+pub struct ChartSweepArgs {
+    /// A sweep's output directory (sweep.json in it).
+    pub dir: PathBuf,
+    /// The threads the sweep ran on, for the title.
+    #[arg(long, default_value_t = 1)]
+    pub threads: usize,
 }
 
 #[derive(clap::Args)]

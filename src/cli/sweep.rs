@@ -83,3 +83,14 @@ fn spread(
 fn spread(_: String, _: Vec<String>, _: f64, _: f64) -> Result<Box<dyn Runner + Send>, String> {
     Err("--workers: this sphflume was built without the `bus` feature (zenoh)".into())
 }
+
+/// `chart sweep DIR`: the sweep's chart drawn again from its JSON.
+pub fn chart(a: super::args::ChartSweepArgs) -> ExitCode {
+    match sphflume::studies::sweep::redraw(&a.dir, a.threads) {
+        Ok(svg) => {
+            outln!("wrote {}", svg.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(e, 2),
+    }
+}

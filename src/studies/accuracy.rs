@@ -21,19 +21,20 @@ pub const SCALES: [&str; 3] = [
 
 /// The length a scene's resolution is counted in: its name (one of [`SCALES`]) and value (m).
 pub fn resolution_scale(scene: &Scene) -> (&'static str, f64) {
+    let [height, depth, column] = SCALES;
     match &scene.paddle_motion {
         PaddleMotion::SolitaryGoring1978 { wave_height_m, .. }
-        | PaddleMotion::RegularBiesel { wave_height_m, .. } => ("wave height H", *wave_height_m),
+        | PaddleMotion::RegularBiesel { wave_height_m, .. } => (height, *wave_height_m),
         PaddleMotion::Spectrum {
             significant_height_m,
             ..
-        } => ("wave height H", *significant_height_m),
+        } => (height, *significant_height_m),
         // Cycles, time series and external commands name no wave height: count in the still depth.
         PaddleMotion::IrregularCycles { .. }
         | PaddleMotion::TimeSeries { .. }
-        | PaddleMotion::External { .. } => ("still water depth d", scene.geometry.still_level_m()),
+        | PaddleMotion::External { .. } => (depth, scene.geometry.still_level_m()),
         PaddleMotion::Still => (
-            "water column height",
+            column,
             scene
                 .geometry
                 .fluid

@@ -16,7 +16,7 @@ mod tests;
 mod variants;
 
 pub use case::{SweepCase, CASES};
-pub use output::{chart, csv, outputs, point_line};
+pub use output::{chart, csv, outputs, point_line, redraw};
 pub use point::{mark_pareto, point_from_text, run_point, Point};
 pub use variants::{variant, Variant, VARIANTS};
 

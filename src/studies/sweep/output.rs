@@ -137,6 +137,79 @@ pub(super) fn write_outputs(
     Ok((csv_path, json_path, svg_path))
 }
 
+/// A point as `sweep.json` holds it.
+#[derive(serde::Deserialize)]
+struct SavedPoint {
+    case: String,
+    variant: String,
+    dx_m: f64,
+    scale: String,
+    per_scale: f64,
+    particles: usize,
+    wall_s: f64,
+    #[serde(default)]
+    steps: Option<u64>,
+    // NaN is written as null.
+    error: Option<f64>,
+    status: String,
+    #[serde(default = "local")]
+    worker: String,
+}
+
+fn local() -> String {
+    "local".into()
+}
+
+/// Draw `dir/sweep.svg` again from `dir/sweep.json` (a chart made before its drawing changed), with `threads` in
+/// the title as the sweep ran. Refuses a file of unknown cases or variants, naming it.
+pub fn redraw(dir: &Path, threads: usize) -> Result<PathBuf, String> {
+    let (_, json_path, svg_path) = outputs(dir);
+    let text =
+        std::fs::read_to_string(&json_path).map_err(|e| format!("{}: {e}", json_path.display()))?;
+    let saved: Vec<SavedPoint> =
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", json_path.display()))?;
+    let bad = |what: &str, v: &str| format!("{}: unknown {what} {v:?}", json_path.display());
+    let mut case = None;
+    let mut points = vec![];
+    for p in saved {
+        let c = SweepCase::parse(&p.case).ok_or_else(|| bad("case", &p.case))?;
+        case = Some(c);
+        let variant = super::VARIANTS
+            .iter()
+            .find(|v| **v == p.variant)
+            .copied()
+            .ok_or_else(|| bad("variant", &p.variant))?;
+        let scale = crate::studies::accuracy::SCALES
+            .iter()
+            .find(|s| **s == p.scale)
+            .copied()
+            .ok_or_else(|| bad("scale", &p.scale))?;
+        points.push(Point {
+            case: c.name(),
+            variant,
+            dx_m: p.dx_m,
+            scale,
+            per_scale: p.per_scale,
+            particles: p.particles,
+            wall_s: p.wall_s,
+            steps: p.steps,
+            error: p.error.unwrap_or(f64::NAN),
+            status: p.status,
+            pareto: false,
+            worker: p.worker,
+        });
+    }
+    let case = case.ok_or_else(|| format!("{}: no points", json_path.display()))?;
+    super::mark_pareto(&mut points);
+    let title = format!(
+        "{}: {} against wall time ({threads} threads)",
+        case.name(),
+        case.metric()
+    );
+    chart(&points, &title, &svg_path)?;
+    Ok(svg_path)
+}
+
 /// The line `sphflume sweep` prints for a point.
 pub fn point_line(p: &Point) -> String {
     format!(

@@ -70,3 +70,23 @@ fn every_variant_resolves_to_a_valid_scene() {
     }
     assert!(variant("nonsense", 0.005, 19.8, 1.3).is_none());
 }
+
+/// A committed sweep's chart is drawn again from its JSON; a file naming an unknown variant is refused.
+#[test]
+fn a_chart_is_redrawn_from_its_json() {
+    let dir = std::env::temp_dir().join(format!("sphflume-redraw-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/sweep_beach/sweep.json");
+    let text = std::fs::read_to_string(json).unwrap();
+    std::fs::write(dir.join("sweep.json"), &text).unwrap();
+    let svg = super::redraw(&dir, 2).unwrap();
+    let drawn = std::fs::read_to_string(svg).unwrap();
+    assert!(drawn.contains("beach") && drawn.contains("(2 threads)"));
+    std::fs::write(
+        dir.join("sweep.json"),
+        text.replace("\"defaults\"", "\"nonsense\""),
+    )
+    .unwrap();
+    let e = super::redraw(&dir, 2).unwrap_err();
+    assert!(e.contains("sweep.json") && e.contains("nonsense"), "{e}");
+}
