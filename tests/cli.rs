@@ -436,6 +436,8 @@ fn a_run_costs_only_what_its_scene_names() {
         "--set",
         "probes=[]",
         "--set",
+        "references=[]",
+        "--set",
         "sph.boundary={method=\"dynamic_boundary\",layers=3}",
         "--set",
         "sph.artificial_viscosity_alpha=0",

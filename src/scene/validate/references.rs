@@ -69,7 +69,11 @@ pub(super) fn references(
         let probe = probes.iter().find(|p| p.name == r.probe).ok_or_else(|| {
             chk.bad(
                 &format!("references[{i}].probe"),
-                format!("no probe is named `{}`", r.probe),
+                format!(
+                    "no probe is named `{}` (a scene whose probes are replaced needs its references too: \
+                     `--set references=[]` drops them)",
+                    r.probe
+                ),
             )
         })?;
         let curve = ReferenceCurve::ALL
