@@ -370,6 +370,19 @@ impl Instance {
     }
 
     pub fn set_reals(&mut self, function: &str, vrs: &[u32], values: &[f64]) -> Status {
+        self.set_each(function, vrs, values, Type::Real, |m, vr, &v| m.set_real(vr, v))
+    }
+
+    /// Set `values` to `vrs` one by one with `set`, after checking that each is settable with type `ty`; the
+    /// first refusal stops (earlier values stay set, as FMI allows).
+    fn set_each<T>(
+        &mut self,
+        function: &str,
+        vrs: &[u32],
+        values: &[T],
+        ty: Type,
+        set: impl Fn(&mut Model, u32, &T) -> R<()>,
+    ) -> Status {
         if let Err(s) = self.allow(function, masks::SET) {
             return s;
         }
@@ -384,11 +397,11 @@ impl Instance {
             );
         }
         let mut r = Ok(());
-        for (&vr, &v) in vrs.iter().zip(values) {
+        for (&vr, v) in vrs.iter().zip(values) {
             r = self
-                .settable(vr, Type::Real)
+                .settable(vr, ty)
                 .map_err(Fault::Error)
-                .and_then(|()| self.model.set_real(vr, v));
+                .and_then(|()| set(&mut self.model, vr, v));
             if r.is_err() {
                 break;
             }
@@ -416,36 +429,12 @@ impl Instance {
         self.refuse_result(function, r)
     }
 
-    pub fn set_integers(&mut self, function: &str, vrs: &[u32], _values: &[i32]) -> Status {
-        if let Err(s) = self.allow(function, masks::SET) {
-            return s;
-        }
-        let r = match vrs.first() {
-            None => Ok(()),
-            Some(&vr) => Err(Fault::Error(
-                self.settable(vr, Type::Integer)
-                    .err()
-                    .unwrap_or_else(|| format!("value reference {vr} cannot be set")),
-            )),
-        };
-        self.refuse_result(function, r)
+    pub fn set_integers(&mut self, function: &str, vrs: &[u32], values: &[i32]) -> Status {
+        self.set_each(function, vrs, values, Type::Integer, |m, vr, &v| m.set_integer(vr, v))
     }
 
     pub fn set_strings(&mut self, function: &str, vrs: &[u32], values: &[String]) -> Status {
-        if let Err(s) = self.allow(function, masks::SET) {
-            return s;
-        }
-        let mut r = Ok(());
-        for (&vr, v) in vrs.iter().zip(values) {
-            r = self
-                .settable(vr, Type::String)
-                .map_err(Fault::Error)
-                .and_then(|()| self.model.set_string(vr, v));
-            if r.is_err() {
-                break;
-            }
-        }
-        self.refuse_result(function, r)
+        self.set_each(function, vrs, values, Type::String, |m, vr, v| m.set_string(vr, v))
     }
 
     /// Values of `vrs` in order (an array contributes all its elements).

@@ -23,6 +23,8 @@ use sphflume::sph::Short;
 use sphflume::vtk::{OptionNames, ParticleSeries};
 use std::path::{Path, PathBuf};
 
+mod state;
+
 /// File name of the packaged scene inside `resources/`.
 pub const RESOURCE_SCENE: &str = "scene.toml";
 
@@ -50,6 +52,8 @@ pub struct Params {
     pub output_interval_s: f64,
     pub snapshots_dir: String,
     pub snapshots_interval_s: f64,
+    /// Threads of the pool; 0: all cores.
+    pub threads: i32,
 }
 
 /// The snapshot parameters, as messages name them.
@@ -76,6 +80,9 @@ pub struct Model {
     pub params: Params,
     pub dynamic: Dynamic,
     component: Option<Component>,
+    /// The instance's own rayon pool (`threads`), built with the component: the flume's parallel loops run in
+    /// it, so instances neither share nor resize the process's global pool.
+    pool: Option<rayon::ThreadPool>,
     /// The ParaView snapshots of the built component, if `snapshots_dir` names a folder.
     series: Option<ParticleSeries>,
     /// Output grid (s) of the built component.
@@ -94,7 +101,6 @@ pub struct Snapshot {
     pub phase: u8,
 }
 
-const SNAPSHOT_MAGIC: &[u8; 8] = b"SPHFMU1\0";
 
 impl Model {
     /// The model of an FMU whose `resources/` directory is `resources` (it holds [`RESOURCE_SCENE`]).
@@ -128,6 +134,7 @@ impl Model {
             },
             packaged,
             component: None,
+            pool: None,
             series: None,
             grid_s: 0.0,
             warned_ignored_inputs: false,
@@ -214,7 +221,11 @@ impl Model {
                     Some(s.map_err(Fault::Error)?)
                 }
             };
-            self.component = Some(Component::new(scene));
+            let threads = (p.threads > 0).then_some(p.threads as usize);
+            let pool = sphflume::run::thread_pool(threads)
+                .map_err(|e| Fault::Error(format!("threads = {}: {e}", p.threads)))?;
+            self.component = Some(pool.install(|| Component::new(scene)));
+            self.pool = Some(pool);
         }
         Ok(self.component.as_mut().expect("built above"))
     }
@@ -222,8 +233,26 @@ impl Model {
     fn parameter_changed(&mut self) -> R<()> {
         // Parameters are only settable before the first step (the layer checks); a change rebuilds the flume.
         self.component = None;
+        self.pool = None;
         self.series = None;
         Ok(())
+    }
+
+    pub fn set_integer(&mut self, vr: u32, value: i32) -> R<()> {
+        match self.role(vr, Type::Integer)? {
+            Role::Threads if (0..=vars::MAX_THREADS).contains(&value) => {
+                self.params.threads = value;
+                self.parameter_changed()
+            }
+            Role::Threads => err(format!(
+                "threads = {value}: must be 0 (all cores) to {}",
+                vars::MAX_THREADS
+            )),
+            _ => err(format!(
+                "{} (value reference {vr}) cannot be set",
+                self.name(vr)
+            )),
+        }
     }
 
     pub fn set_real(&mut self, vr: u32, value: f64) -> R<()> {
@@ -361,6 +390,7 @@ impl Model {
 
     pub fn get_integer(&mut self, vr: u32) -> R<i32> {
         match self.role(vr, Type::Integer)? {
+            Role::Threads => Ok(self.params.threads),
             Role::Status => {
                 let failed = self
                     .component
@@ -470,42 +500,46 @@ impl Model {
         }
         let c = self.component.as_mut().expect("built above");
         let series = &mut self.series;
-        // A snapshot at each time the flume lands on, if one is due (the first step's start included).
-        let mut snap = |c: &Component| match series.as_mut().map(|s| s.if_due(c.flume())) {
-            Some(Err(e)) => err(format!("snapshots_dir: {e}")),
-            _ => Ok(()),
-        };
-        snap(c)?;
-        let mut result = Ok(());
-        if grid > 0.0 {
-            // Land on every grid point k·grid strictly inside the step (not within a sliver of its end).
-            let mut k = (now / grid).floor() as u64 + 1;
-            loop {
-                let tk = k as f64 * grid;
-                if tk >= end - 1e-9 * grid {
-                    break;
-                }
-                if tk > now + 1e-9 * grid {
-                    if let Err(e) = c.advance_to(tk) {
-                        result = Err(e);
+        let pool = self.pool.as_ref().expect("built with the component");
+        // The flume's parallel loops run in this instance's pool.
+        pool.install(|| {
+            // A snapshot at each time the flume lands on, if one is due (the first step's start included).
+            let mut snap = |c: &Component| match series.as_mut().map(|s| s.if_due(c.flume())) {
+                Some(Err(e)) => err(format!("snapshots_dir: {e}")),
+                _ => Ok(()),
+            };
+            snap(c)?;
+            let mut result = Ok(());
+            if grid > 0.0 {
+                // Land on every grid point k·grid strictly inside the step (not within a sliver of its end).
+                let mut k = (now / grid).floor() as u64 + 1;
+                loop {
+                    let tk = k as f64 * grid;
+                    if tk >= end - 1e-9 * grid {
                         break;
                     }
+                    if tk > now + 1e-9 * grid {
+                        if let Err(e) = c.advance_to(tk) {
+                            result = Err(e);
+                            break;
+                        }
+                        snap(c)?;
+                    }
+                    k += 1;
+                }
+            }
+            if result.is_ok() {
+                result = c.advance_to(end).map(|_| ());
+                if result.is_ok() {
                     snap(c)?;
                 }
-                k += 1;
             }
-        }
-        if result.is_ok() {
-            result = c.advance_to(end).map(|_| ());
-            if result.is_ok() {
-                snap(c)?;
-            }
-        }
-        result.map_err(|e| {
-            Fault::Discard(format!(
-                "the flume blew up: {e}; outputs hold their values at {} s",
-                c.outputs().t_s
-            ))
+            result.map_err(|e| {
+                Fault::Discard(format!(
+                    "the flume blew up: {e}; outputs hold their values at {} s",
+                    c.outputs().t_s
+                ))
+            })
         })
     }
 
@@ -532,47 +566,5 @@ impl Model {
             series.rewind(s.component.time());
         }
         Ok(())
-    }
-
-    /// Bytes of a snapshot: magic, phase, the inputs, then the component's own state.
-    pub fn serialize(s: &Snapshot) -> Vec<u8> {
-        let mut b = SNAPSHOT_MAGIC.to_vec();
-        b.push(s.phase);
-        let d = s.dynamic;
-        for x in [d.x_m, d.u_m_s, d.dx_dt, d.du_dt] {
-            b.extend_from_slice(&x.to_le_bytes());
-        }
-        b.extend_from_slice(&d.status.to_le_bytes());
-        b.extend_from_slice(&s.component.save_state());
-        b
-    }
-
-    /// A snapshot from [`Model::serialize`]'s bytes, restored into a copy of this model's flume.
-    pub fn deserialize(&mut self, bytes: &[u8]) -> R<Snapshot> {
-        let head = SNAPSHOT_MAGIC.len() + 1 + 4 * 8 + 4;
-        if bytes.len() < head || &bytes[..8] != SNAPSHOT_MAGIC {
-            return err("not a serialized sphflume FMU state");
-        }
-        let phase = bytes[8];
-        let f = |i: usize| {
-            f64::from_le_bytes(bytes[9 + 8 * i..17 + 8 * i].try_into().expect("8 bytes"))
-        };
-        let status = i32::from_le_bytes(bytes[41..45].try_into().expect("4 bytes"));
-        let dynamic = Dynamic {
-            x_m: f(0),
-            u_m_s: f(1),
-            dx_dt: f(2),
-            du_dt: f(3),
-            status,
-        };
-        let mut component = self.ensure_built()?.clone();
-        component
-            .restore_state(&bytes[head..])
-            .map_err(|e| Fault::Error(format!("cannot restore the FMU state: {e}")))?;
-        Ok(Snapshot {
-            dynamic,
-            component,
-            phase,
-        })
     }
 }

@@ -37,6 +37,7 @@ pub fn package(scene_path: &Path, library: &Path, out: &Path) -> Result<Packaged
         Scene::from_text(Path::new(RESOURCE_SCENE), &scene_text, &[]).map_err(|e| e.to_string())?;
     let variables = vars::variables(&scene)?;
     let token = vars::token(&variables);
+    let generated = description::generation_date_time()?;
     let lib = std::fs::read(library).map_err(|e| {
         format!(
             "{}: {e} (build the crate first: cargo build -p sphflume-fmu)",
@@ -52,7 +53,7 @@ pub fn package(scene_path: &Path, library: &Path, out: &Path) -> Result<Packaged
         &[
             (
                 "modelDescription.xml",
-                description::fmi2(&scene, &variables, &token).as_bytes(),
+                description::fmi2(&scene, &variables, &token, &generated).as_bytes(),
             ),
             (&format!("binaries/{p2}/{MODEL_IDENTIFIER_FMI2}.so"), &lib),
             (
@@ -66,7 +67,7 @@ pub fn package(scene_path: &Path, library: &Path, out: &Path) -> Result<Packaged
         &[
             (
                 "modelDescription.xml",
-                description::fmi3(&scene, &variables, &token).as_bytes(),
+                description::fmi3(&scene, &variables, &token, &generated).as_bytes(),
             ),
             (&format!("binaries/{p3}/{MODEL_IDENTIFIER_FMI3}.so"), &lib),
             (

@@ -58,6 +58,8 @@ pub enum Role {
     SnapshotsDir,
     /// Simulated time between snapshots (s); 0: the output grid.
     SnapshotsInterval,
+    /// Threads of the instance's own rayon pool; 0: all cores.
+    Threads,
     PaddlePosition,
     PaddleVelocity,
     /// The scene's probe with this index.
@@ -87,6 +89,9 @@ pub struct Var {
     pub versions: Versions,
     /// FMI 3 array length (the gauges), `None` for scalars.
     pub dimension: Option<usize>,
+    /// The declared `min` and `max` (inputs: the packaged scene's command limits; `threads`).
+    pub min: Option<f64>,
+    pub max: Option<f64>,
 }
 
 /// Value of the `status` output.
@@ -106,6 +111,9 @@ pub const VR_DX: u32 = 3;
 pub const VR_OUTPUT_INTERVAL: u32 = 4;
 pub const VR_SNAPSHOTS_DIR: u32 = 5;
 pub const VR_SNAPSHOTS_INTERVAL: u32 = 6;
+pub const VR_THREADS: u32 = 7;
+/// The most threads the `threads` parameter accepts (its declared `max`).
+pub const MAX_THREADS: i32 = 1024;
 pub const VR_PADDLE_POSITION: u32 = 10;
 pub const VR_PADDLE_VELOCITY: u32 = 11;
 pub const VR_PADDLE_POSITION_ACTUAL: u32 = 12;
@@ -143,6 +151,17 @@ fn var(
         role,
         versions: Versions::Both,
         dimension: None,
+        min: None,
+        max: None,
+    }
+}
+
+/// `min = -limit`, `max = limit`, or neither without a limit.
+fn symmetric(v: Var, limit: Option<f64>) -> Var {
+    Var {
+        min: limit.map(|l| -l),
+        max: limit,
+        ..v
     }
 }
 
@@ -151,6 +170,9 @@ fn var(
 pub fn variables(scene: &Scene) -> Result<Vec<Var>, String> {
     use Causality::*;
     use Variability::*;
+    // The inputs' ranges are the commands the packaged scene's external paddle accepts (its resolved
+    // `paddle.motion` limits): an importer that honours min/max never sends a command refused for travel or speed.
+    let limits = scene.paddle_motion.command_limits(0.0);
     let mut v = vec![
         Var {
             versions: Versions::Fmi3Only,
@@ -238,7 +260,23 @@ pub fn variables(scene: &Scene) -> Result<Vec<Var>, String> {
              communication point at or after each multiple; 0: every point of the output grid",
             Role::SnapshotsInterval,
         ),
-        var(
+        Var {
+            min: Some(0.0),
+            max: Some(f64::from(MAX_THREADS)),
+            ..var(
+                "threads",
+                VR_THREADS,
+                Parameter,
+                Fixed,
+                Type::Integer,
+                None,
+                Some("0"),
+                "Threads of this instance's own pool for the flume; 0: all cores. Outputs are bit-identical at \
+                 any count (1 is as deterministic as 16)",
+                Role::Threads,
+            )
+        },
+        symmetric(var(
             "paddle_position",
             VR_PADDLE_POSITION,
             Input,
@@ -249,8 +287,8 @@ pub fn variables(scene: &Scene) -> Result<Vec<Var>, String> {
             "Paddle displacement from rest (positive into the flume) to reach at the end of the next \
              communication step",
             Role::PaddlePosition,
-        ),
-        var(
+        ), limits.map(|l| l.max_travel_m)),
+        symmetric(var(
             "paddle_velocity",
             VR_PADDLE_VELOCITY,
             Input,
@@ -260,7 +298,7 @@ pub fn variables(scene: &Scene) -> Result<Vec<Var>, String> {
             Some("0"),
             "Paddle velocity to have at the end of the next communication step",
             Role::PaddleVelocity,
-        ),
+        ), limits.map(|l| l.max_speed_m_s)),
     ];
     let counters = Status::default().counters();
     let mut names: Vec<String> = v.iter().map(|x| x.name.clone()).collect();
@@ -382,7 +420,7 @@ pub fn token(vars: &[Var]) -> String {
     let mut text = format!("sphflume-fmu {}\n", env!("CARGO_PKG_VERSION"));
     for v in vars {
         text.push_str(&format!(
-            "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}\n",
+            "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}\n",
             v.name,
             v.vr,
             v.causality,
@@ -391,7 +429,9 @@ pub fn token(vars: &[Var]) -> String {
             v.unit.map(Unit::symbol),
             v.start,
             v.role,
-            v.dimension
+            v.dimension,
+            v.min,
+            v.max
         ));
     }
     let a = fnv1a(text.as_bytes());

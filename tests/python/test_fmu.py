@@ -5,9 +5,11 @@ SPHFLUME_BIN. The solitary-wave comparison runs the same scene (examples/scenes/
 the FMU with the Goring paddle stroke as input (tests/fmu/sphflume_in.csv, the core's Goring drive sampled every
 0.01 s; a Rust test checks it), and through `sphflume run` with the prescribed Goring paddle.
 """
+import datetime
 import math
 import os
 import pathlib
+import re
 import shutil
 import subprocess
 import tempfile
@@ -52,6 +54,23 @@ def test_validate_fmu_reports_no_problem(version):
     assert validate_fmu(fmu_path(version)) == []
 
 
+def unit_of(v):
+    """A variable's unit: FMI 2 writes it on the variable, FMI 3 through its declared type."""
+    return v.declaredType.unit if v.declaredType is not None else v.unit
+
+
+def test_model_description_names_version_author_license_tool_and_date(version):
+    md = read_model_description(fmu_path(version))
+    cargo = (ROOT / "fmu" / "Cargo.toml").read_text()
+    crate_version = re.search(r'^version = "([^"]+)"', cargo, re.M).group(1)
+    assert md.version == crate_version
+    assert md.author == "The sphflume developers"
+    assert md.license == re.search(r'^license = "([^"]+)"', cargo, re.M).group(1) == "MIT OR Apache-2.0"
+    assert md.generationTool == f"sphflume package-fmu {crate_version}"
+    when = datetime.datetime.strptime(md.generationDateAndTime, "%Y-%m-%dT%H:%M:%SZ")
+    assert datetime.datetime(2026, 1, 1) <= when <= datetime.datetime.utcnow() + datetime.timedelta(minutes=5)
+
+
 def test_model_description_declares_the_interface(version):
     md = read_model_description(fmu_path(version))
     cs = md.coSimulation
@@ -62,21 +81,40 @@ def test_model_description_declares_the_interface(version):
     else:
         assert cs.mightReturnEarlyFromDoStep
     v = {x.name: x for x in md.modelVariables}
-    assert v["paddle_position"].causality == "input" and v["paddle_position"].unit == "m"
-    assert v["paddle_velocity"].causality == "input" and v["paddle_velocity"].unit == "m/s"
-    for name in ["scene", "scene_overrides", "dx_m", "output_interval_s"]:
+    assert v["paddle_position"].causality == "input" and unit_of(v["paddle_position"]) == "m"
+    assert v["paddle_velocity"].causality == "input" and unit_of(v["paddle_velocity"]) == "m/s"
+    if version == "fmi3":
+        # Units through TypeDefinitions and declaredType only, the form every FMI 3 importer reads.
+        assert all(x.unit is None for x in md.modelVariables)
+        assert {t.name: t.unit for t in md.typeDefinitions}["Length"] == "m"
+    # The packaged scene's external-paddle limits (examples/scenes/fmu_flume.toml: 0.15 m, 0.6 m/s).
+    assert (float(v["paddle_position"].min), float(v["paddle_position"].max)) == (-0.15, 0.15)
+    assert (float(v["paddle_velocity"].min), float(v["paddle_velocity"].max)) == (-0.6, 0.6)
+    for name in ["scene", "scene_overrides", "dx_m", "output_interval_s", "threads"]:
         assert v[name].causality == "parameter"
+    assert v["threads"].type in ("Integer", "Int32") and int(v["threads"].start) == 0
     units = {u.name for u in md.unitDefinitions}
     expected = {"eta_1m": "m", "eta_1_5m": "m", "p_bed_1m": "Pa", "force_right_wall": "N/m",
                 "runup_right_wall": "m", "force_paddle": "N/m"}
     for name, unit in expected.items():
-        assert v[name].causality == "output" and v[name].unit == unit, name
+        assert v[name].causality == "output" and unit_of(v[name]) == unit, name
         assert unit in units
     assert v["status"].causality == "output" and v["status"].type in ("Integer", "Int32")
     if version == "fmi3":
         assert [d.start for d in v["gauges"].dimensions] == ["2"] or [d.start for d in v["gauges"].dimensions] == [2]
     else:
         assert "gauges" not in v
+
+
+def test_thread_count_does_not_change_a_bit(version):
+    """threads = 1 and threads = 2: each instance in its own pool, the same outputs to the last bit."""
+    names = GAUGES + ["p_bed_1m", "force_right_wall", "force_paddle", "paddle_position_actual"]
+    runs = [simulate_fmu(fmu_path(version), stop_time=0.4, output_interval=STEP, input=read_input(),
+                         start_values={"threads": n}, output=names) for n in (1, 2)]
+    for name in names:
+        assert runs[0][name].tobytes() == runs[1][name].tobytes(), name
+    # The wave has started: the comparison is over a moving flume, not a still one.
+    assert np.abs(runs[0]["paddle_position_actual"]).max() > 1e-3
 
 
 def read_input():

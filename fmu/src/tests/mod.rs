@@ -4,6 +4,7 @@
 #[allow(unsafe_code)]
 mod c_exports;
 mod call_order;
+mod description;
 mod failures;
 mod fmu_state;
 mod paddle_inputs;

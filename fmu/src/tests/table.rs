@@ -65,8 +65,8 @@ fn the_table_has_unique_value_references_and_units_and_the_token_follows_it() {
     );
     assert_ne!(token_of(&other), m.token);
     // Both descriptions carry the token; FMI 2 leaves out FMI 3's time and gauges array.
-    let d2 = crate::description::fmi2(&scene, &m.vars, &m.token);
-    let d3 = crate::description::fmi3(&scene, &m.vars, &m.token);
+    let d2 = crate::description::fmi2(&scene, &m.vars, &m.token, "2026-01-01T00:00:00Z");
+    let d3 = crate::description::fmi3(&scene, &m.vars, &m.token, "2026-01-01T00:00:00Z");
     assert!(d2.contains(&format!("guid=\"{}\"", m.token)) && !d2.contains("\"gauges\""));
     assert!(d3.contains(&format!("instantiationToken=\"{}\"", m.token)));
     assert!(d3.contains("<Dimension start=\"2\"/>"));
