@@ -186,7 +186,9 @@ impl Bytes<'_> {
             VR_PROBE0 + 5,
             VR_PROBE0 + 6,
             VR_GAUGES,
-            7,
+            VR_THREADS,
+            // Unknown ones.
+            8,
             u32::MAX,
         ];
         VRS[self.u8() as usize % VRS.len()]
