@@ -370,7 +370,9 @@ impl Instance {
     }
 
     pub fn set_reals(&mut self, function: &str, vrs: &[u32], values: &[f64]) -> Status {
-        self.set_each(function, vrs, values, Type::Real, |m, vr, &v| m.set_real(vr, v))
+        self.set_each(function, vrs, values, Type::Real, |m, vr, &v| {
+            m.set_real(vr, v)
+        })
     }
 
     /// Set `values` to `vrs` one by one with `set`, after checking that each is settable with type `ty`; the
@@ -430,11 +432,15 @@ impl Instance {
     }
 
     pub fn set_integers(&mut self, function: &str, vrs: &[u32], values: &[i32]) -> Status {
-        self.set_each(function, vrs, values, Type::Integer, |m, vr, &v| m.set_integer(vr, v))
+        self.set_each(function, vrs, values, Type::Integer, |m, vr, &v| {
+            m.set_integer(vr, v)
+        })
     }
 
     pub fn set_strings(&mut self, function: &str, vrs: &[u32], values: &[String]) -> Status {
-        self.set_each(function, vrs, values, Type::String, |m, vr, v| m.set_string(vr, v))
+        self.set_each(function, vrs, values, Type::String, |m, vr, v| {
+            m.set_string(vr, v)
+        })
     }
 
     /// Values of `vrs` in order (an array contributes all its elements).

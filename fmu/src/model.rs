@@ -101,7 +101,6 @@ pub struct Snapshot {
     pub phase: u8,
 }
 
-
 impl Model {
     /// The model of an FMU whose `resources/` directory is `resources` (it holds [`RESOURCE_SCENE`]).
     pub fn new(resources: &Path) -> Result<Model, String> {

@@ -76,14 +76,24 @@ fn fmi3_declares_units_through_types_only() {
     let dir = resources("description-units", "");
     let m = Model::new(&dir).unwrap();
     let variables = d3.split("<ModelVariables>").nth(1).unwrap();
-    assert!(!variables.contains(" unit="), "FMI 3 variables carry no unit attribute");
+    assert!(
+        !variables.contains(" unit="),
+        "FMI 3 variables carry no unit attribute"
+    );
     for v in m.vars.iter().filter(|v| v.unit.is_some()) {
         let u = v.unit.unwrap();
         let decl = format!("name=\"{}\" valueReference=\"{}\"", v.name, v.vr);
         let line = variables.lines().find(|l| l.contains(&decl)).unwrap();
-        assert!(line.contains(&format!(" declaredType=\"{}\"", type_name(u))), "{line}");
+        assert!(
+            line.contains(&format!(" declaredType=\"{}\"", type_name(u))),
+            "{line}"
+        );
         // The type exists, with the unit, and the unit is defined.
-        let ty = format!("<Float64Type name=\"{}\" quantity=\"{0}\" unit=\"{}\"/>", type_name(u), u.symbol());
+        let ty = format!(
+            "<Float64Type name=\"{}\" quantity=\"{0}\" unit=\"{}\"/>",
+            type_name(u),
+            u.symbol()
+        );
         assert!(d3.contains(&ty), "{ty}");
         assert!(d3.contains(&format!("<Unit name=\"{}\">", u.symbol())));
         // FMI 2 keeps the unit on the variable, which its importers read.
@@ -103,10 +113,21 @@ fn inputs_declare_the_packaged_scenes_command_limits() {
         let u = d.split("name=\"paddle_velocity\"").nth(1).unwrap();
         let first = |s: &str| s[..s.find("/>").unwrap()].to_string();
         let has = |e: &str, attrs: &[&str]| attrs.iter().all(|a| e.contains(&format!(" {a}")));
-        assert!(has(&first(x), &["min=\"-0.15\"", "max=\"0.15\""]), "{tag}: {}", first(x));
-        assert!(has(&first(u), &["min=\"-0.6\"", "max=\"0.6\""]), "{tag}: {}", first(u));
+        assert!(
+            has(&first(x), &["min=\"-0.15\"", "max=\"0.15\""]),
+            "{tag}: {}",
+            first(x)
+        );
+        assert!(
+            has(&first(u), &["min=\"-0.6\"", "max=\"0.6\""]),
+            "{tag}: {}",
+            first(u)
+        );
         let t = first(d.split("name=\"threads\"").nth(1).unwrap());
-        assert!(has(&t, &["start=\"0\"", "min=\"0\"", "max=\"1024\""]), "{tag}: {t}");
+        assert!(
+            has(&t, &["start=\"0\"", "min=\"0\"", "max=\"1024\""]),
+            "{tag}: {t}"
+        );
     }
     // A scene whose paddle is prescribed takes no commands: no range.
     let dir = resources("description-prescribed", "");
@@ -130,7 +151,11 @@ fn threads_is_a_parameter_checked_when_set() {
         assert_eq!(i.set_integers("set", &[VR_THREADS], &[-1]), Status::Error);
         assert_eq!(i.set_integers("set", &[VR_THREADS], &[1025]), Status::Error);
         let m = super::messages(&i);
-        assert!(m.iter().any(|m| m.contains("threads = -1: must be 0 (all cores) to 1024")), "{m:?}");
+        assert!(
+            m.iter()
+                .any(|m| m.contains("threads = -1: must be 0 (all cores) to 1024")),
+            "{m:?}"
+        );
         assert_eq!(i.set_integers("set", &[VR_THREADS], &[2]), Status::Ok);
         super::initialise(&mut i);
         assert_eq!(i.get_integers("get", &[VR_THREADS]), (Status::Ok, vec![2]));
