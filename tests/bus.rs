@@ -187,7 +187,7 @@ fn lockstep_applies_commands_counts_rejections_and_replays_bit_identically() {
         recording
             .messages
             .iter()
-            .filter(|m| m.topic == t.name())
+            .filter(|m| m.topic == t.mcap_topic())
             .count()
     };
     assert_eq!(count(Topic::PaddleCmd), 18);

@@ -622,7 +622,7 @@ fn splashes_over_the_top_are_counted_in_the_summary_and_the_recording() {
         .unwrap()
         .messages
         .iter()
-        .filter(|m| m.topic == "status")
+        .filter(|m| m.topic == "/status")
         .map(|m| {
             serde_json::from_slice::<serde_json::Value>(&m.data).unwrap()["lost_particles"]
                 .as_u64()

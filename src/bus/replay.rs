@@ -50,11 +50,11 @@ pub fn republish(
             .congestion_control(zenoh::qos::CongestionControl::Block)
             .wait()
             .map_err(|e| format!("zenoh: declare a publisher: {e}"))?;
-        publishers.insert(t.name(), p);
+        publishers.insert(t, p);
     }
     let deadline = Instant::now() + wait_for_subscriber;
     let subscriber_found = loop {
-        let m = publishers[Topic::Gauges.name()]
+        let m = publishers[&Topic::Gauges]
             .matching_status()
             .wait()
             .map(|m| m.matching())
@@ -69,7 +69,7 @@ pub fn republish(
     let mut prev: Option<u64> = None;
     let mut pace_wall = Duration::ZERO;
     for m in &rec.messages {
-        let Some(p) = publishers.get(m.topic.as_str()) else {
+        let Some(p) = Topic::from_mcap_topic(&m.topic).and_then(|t| publishers.get(&t)) else {
             skipped += 1;
             continue;
         };

@@ -31,7 +31,7 @@ pub enum Decoded {
 /// Decode one recorded message by its topic.
 pub fn decode(m: &Recorded) -> Result<Decoded, serde_json::Error> {
     let d = &m.data;
-    let topic = Topic::from_name(&m.topic);
+    let topic = Topic::from_mcap_topic(&m.topic);
     let outputs = |r: Result<Decoded, serde_json::Error>, topic: Topic| {
         r.or_else(|e| outdated(d, topic).ok_or(e))
     };

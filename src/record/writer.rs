@@ -88,7 +88,7 @@ impl Recorder {
                 .add_schema(t.schema_name(), "jsonschema", t.schema_json().as_bytes())
                 .map_err(mcap_err(path))?;
             let ch = w
-                .add_channel(schema, t.name(), "json", &BTreeMap::new())
+                .add_channel(schema, t.mcap_topic(), "json", &BTreeMap::new())
                 .map_err(mcap_err(path))?;
             channels.insert(t, ch);
         }

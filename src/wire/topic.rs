@@ -32,7 +32,7 @@ impl Topic {
         Topic::ControlEvents,
         Topic::Particles,
     ];
-    /// Key suffix under `sphflume/@v1/<id>/`, and MCAP topic.
+    /// Key suffix under `sphflume/@v1/<id>/` (the MCAP topic is [`Topic::mcap_topic`]).
     pub fn name(self) -> &'static str {
         match self {
             Topic::PaddleCmd => "paddle/cmd",
@@ -46,6 +46,22 @@ impl Topic {
     }
     pub fn from_name(name: &str) -> Option<Topic> {
         Topic::ALL.into_iter().find(|t| t.name() == name)
+    }
+    /// MCAP topic: the key suffix with a leading `/`, as Foxglove and ROS spell topics (`/gauges`).
+    pub fn mcap_topic(self) -> &'static str {
+        match self {
+            Topic::PaddleCmd => "/paddle/cmd",
+            Topic::Gauges => "/gauges",
+            Topic::WallLoads => "/wall/loads",
+            Topic::Status => "/status",
+            Topic::Rejected => "/paddle/cmd/rejected",
+            Topic::ControlEvents => "/ctl/events",
+            Topic::Particles => "/particles",
+        }
+    }
+    /// The topic of a recorded channel: `/gauges`, or `gauges` as earlier recordings spelt it.
+    pub fn from_mcap_topic(topic: &str) -> Option<Topic> {
+        Topic::from_name(topic.strip_prefix('/').unwrap_or(topic))
     }
     pub fn schema_name(self) -> &'static str {
         match self {

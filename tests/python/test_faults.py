@@ -26,7 +26,7 @@ RUN_SET = ["--set", "sph.dx_m=0.02", "--set", "run.end_time_s=1.2", "--set", "ru
            "--set", 'paddle.motion={method="solitary_goring1978",wave_height_m=0.02}', "--quiet"]
 SERVE_SET = ["--set", "sph.dx_m=0.025", "--set", "paddle.motion.max_travel_m=0.04", "--interval", "0.005"]
 # Outputs only: status is published on a wall-clock schedule, so it is not the same run to run.
-DETERMINISTIC = ("gauges", "wall/loads")
+DETERMINISTIC = ("/gauges", "/wall/loads")
 FLUSH_S = 0.5
 
 

@@ -60,9 +60,9 @@ def test_run_record_is_a_valid_mcap_with_the_scene_and_replays_bit_identically(t
     check_channels(recording)
     topics = [r.topic for r in recording.records]
     rows = len(open(tmp_path / "out" / "series.csv").read().splitlines()) - 1
-    assert topics.count("gauges") == rows == topics.count("wall/loads") == topics.count("status")
+    assert topics.count("/gauges") == rows == topics.count("/wall/loads") == topics.count("/status")
     # Log time is simulated time in ns.
-    g = [(r.log_time_ns, r.message.t_s) for r in recording.records if r.topic == "gauges"]
+    g = [(r.log_time_ns, r.message.t_s) for r in recording.records if r.topic == "/gauges"]
     assert all(lt == round(t * 1e9) for lt, t in g)
     clouds = recording.of(sphflume.PointCloud)
     assert len(clouds) == 4 and clouds[0].point_stride == 28
@@ -139,25 +139,43 @@ def test_run_record_counts_splashes_in_every_status(tmp_path):
     assert lost[-1] == summary["lost_fluid_particles"] > 0, (lost, summary)
 
 
-def test_replay_drive_sees_a_changed_output(tmp_path):
-    rec = sphflume.read_recording(run_recorded(tmp_path, end="0.1"))
-    tampered = tmp_path / "tampered.mcap"
-    with open(tampered, "wb") as f:
+def rewrite(rec, path, topic=lambda t: t, change=lambda r: None):
+    """`rec` written again with the Python mcap writer: each channel's topic mapped by `topic`, each message's
+    bytes replaced by `change(record)` where that is not `None`."""
+    with open(path, "wb") as f:
         w = Writer(f, compression=CompressionType.ZSTD)
         w.start()
         w.add_metadata("sphflume.scene", rec.scene)
         ids = {}
-        changed = False
         for r in rec.records:
             if r.topic not in ids:
                 sid = w.register_schema(r.schema, "jsonschema", rec.schemas[r.schema])
-                ids[r.topic] = w.register_channel(r.topic, "json", sid)
-            data = r.data
-            if r.topic == "gauges" and not changed and r.message.t_s > 0.05:
-                r.message.gauges[1].value += 0.001
-                data, changed = r.message.to_json(), True
-            w.add_message(ids[r.topic], r.log_time_ns, data, r.publish_time_ns)
+                ids[r.topic] = w.register_channel(topic(r.topic), "json", sid)
+            data = change(r)
+            w.add_message(ids[r.topic], r.log_time_ns, r.data if data is None else data, r.publish_time_ns)
         w.finish()
+
+
+def test_replay_drive_sees_a_changed_output_and_reads_topics_without_a_slash(tmp_path):
+    rec = sphflume.read_recording(run_recorded(tmp_path, end="0.1"))
+    assert {r.topic for r in rec.records} >= {"/gauges", "/wall/loads", "/status", "/particles"}
+    assert all(r.topic.startswith("/") for r in rec.records)
+    # A recording made before topics had their `/` (`gauges`): replay still maps each topic and compares.
+    old = tmp_path / "old.mcap"
+    rewrite(rec, old, topic=lambda t: t.removeprefix("/"))
+    assert {r.topic for r in sphflume.read_recording(old).records} >= {"gauges", "wall/loads"}
+    rc, report = drive(old)
+    assert rc == 0 and report["bit_identical"] and report["outputs_compared"] == 2 * len(rec.gauges), report
+
+    tampered, changed = tmp_path / "tampered.mcap", []
+
+    def change(r):
+        if r.topic == "/gauges" and not changed and r.message.t_s > 0.05:
+            r.message.gauges[1].value += 0.001
+            changed.append(r)
+            return r.message.to_json()
+
+    rewrite(rec, tampered, change=change)
     assert changed
     rc, report = drive(tampered)
     assert rc == 4 and not report["bit_identical"]
@@ -181,11 +199,11 @@ def test_killed_node_leaves_a_recording_readable_to_its_last_chunk(tmp_path):
     recording = sphflume.read_recording(rec)
     topics = [r.topic for r in recording.records]
     print(f"killed recording: {size} bytes, {len(topics)} messages readable, ended by {recording.error!r}")
-    assert topics.count("gauges") >= 10 and topics.count("particles") >= 2
+    assert topics.count("/gauges") >= 10 and topics.count("/particles") >= 2
     check_channels(recording)
     rc, report = drive(rec)
     assert rc == 0 and report["bit_identical"], report
-    assert report["outputs_compared"] == topics.count("gauges") + topics.count("wall/loads")
+    assert report["outputs_compared"] == topics.count("/gauges") + topics.count("/wall/loads")
 
 
 def test_lockstep_recording_with_commands_replays_and_republishes(tmp_path):
@@ -204,8 +222,8 @@ def test_lockstep_recording_with_commands_replays_and_republishes(tmp_path):
     assert recording.error is None
     check_channels(recording)
     topics = [r.topic for r in recording.records]
-    assert topics.count("paddle/cmd") == 21 and topics.count("paddle/cmd/rejected") == 1
-    assert topics.count("ctl/events") == 1
+    assert topics.count("/paddle/cmd") == 21 and topics.count("/paddle/cmd/rejected") == 1
+    assert topics.count("/ctl/events") == 1
     assert [len(e) for e in recording.series().episodes()] == [21, 6]  # t = 0 and 20 steps; reset, 5 steps
     cmds = recording.command_arrays()
     assert np.array_equal(cmds["t_s"][:20], 0.02 * np.arange(1, 21)) and cmds["x_m"][-1] == 0.001
@@ -223,7 +241,7 @@ def test_lockstep_recording_with_commands_replays_and_republishes(tmp_path):
         assert r.returncode == 0, r.stderr
         summary = json.loads(r.stdout)
         assert summary["subscriber_found"] and summary["id"] == "rec1"
-        assert got.wait(topics.count("gauges"), TIMEOUT) and not got.invalid
+        assert got.wait(topics.count("/gauges"), TIMEOUT) and not got.invalid
         assert got.gauges == recording.gauges and got.loads == recording.loads
     finally:
         got.close()
