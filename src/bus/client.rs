@@ -33,6 +33,7 @@ impl Client {
             .map_err(zerr("open"))?;
         let cmd = session
             .declare_publisher(keys.topic(Topic::PaddleCmd))
+            .encoding(zenoh::bytes::Encoding::APPLICATION_JSON)
             .congestion_control(zenoh::qos::CongestionControl::Block)
             .wait()
             .map_err(zerr("declare the paddle/cmd publisher"))?;

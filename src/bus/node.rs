@@ -71,6 +71,8 @@ struct Sim {
     paused: bool,
     finished: bool,
     lag_s: f64,
+    /// Resets so far (`status`'s `episode`).
+    episode: u64,
     last_error: Option<String>,
     dropped: Arc<AtomicU64>,
     recorder: Option<Recorder>,
@@ -165,6 +167,7 @@ impl Node {
         let publisher = |t: Topic| {
             session
                 .declare_publisher(keys.topic(t))
+                .encoding(zenoh::bytes::Encoding::APPLICATION_JSON)
                 .wait()
                 .map_err(zerr("declare a publisher"))
         };
@@ -189,6 +192,7 @@ impl Node {
             paused: o.start_paused,
             finished: false,
             lag_s: 0.0,
+            episode: 0,
             last_error: None,
             dropped,
             recorder,
@@ -334,7 +338,10 @@ impl Sim {
                 let reply =
                     self.control(&action, query.payload().map(|p| p.to_bytes().into_owned()));
                 let bytes = serde_json::to_vec(&reply).expect("a reply serialises");
-                if let Err(e) = query.reply(query.key_expr().clone(), bytes).wait() {
+                if let Err(e) = query
+                    .reply(query.key_expr().clone(), bytes)
+                    .encoding(zenoh::bytes::Encoding::APPLICATION_JSON)
+                    .wait() {
                     self.last_error = Some(format!("zenoh: reply to ctl/{action}: {e}"));
                 }
             }
@@ -402,6 +409,10 @@ impl Sim {
             "reset" => {
                 self.event("reset");
                 self.c.reset();
+                self.episode += 1;
+                if let Some(r) = self.recorder.as_mut() {
+                    r.new_episode();
+                }
                 if let Some(s) = self.snapshots.as_mut() {
                     s.new_episode();
                 }
@@ -515,6 +526,7 @@ impl Sim {
             lag_s: self.lag_s,
             dropped_inbound: self.dropped.load(Ordering::Relaxed),
             last_error: self.last_error.clone(),
+            episode: self.episode,
             sim: self.c.status(),
         }
     }

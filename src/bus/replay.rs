@@ -1,6 +1,7 @@
 //! `sphflume replay FILE.mcap`: republish a recording onto zenoh, under the recorded node id (or another), at
 //! the recorded pace scaled by `speed` (0: as fast as possible). Messages go out in file order; the pause before
-//! each is its log-time advance over the one before (none after a reset, where log time starts again).
+//! each is its log-time advance over the one before (none where log time went back, in a recording made before
+//! log time went on across resets).
 
 use super::config::{zenoh_config, NetOptions};
 use super::keys::Keys;
@@ -47,6 +48,7 @@ pub fn republish(
     for t in Topic::ALL {
         let p = session
             .declare_publisher(keys.topic(t))
+            .encoding(zenoh::bytes::Encoding::APPLICATION_JSON)
             .congestion_control(zenoh::qos::CongestionControl::Block)
             .wait()
             .map_err(|e| format!("zenoh: declare a publisher: {e}"))?;

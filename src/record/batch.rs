@@ -24,6 +24,7 @@ impl RunRecorder {
             lag_s: 0.0,
             dropped_inbound: 0,
             last_error: flume.failure().map(|e| e.to_string()),
+            episode: 0,
             sim: crate::cosim::status_of(flume),
         };
         self.recorder.write(Topic::Status, flume.time(), &msg)

@@ -4,9 +4,9 @@
 //! [`crate::wire`]: every paddle command received (`paddle/cmd`, at the simulated time it was applied), every
 //! command refused before the component (`paddle/cmd/rejected`), every output (`gauges`, `wall/loads`),
 //! `status`, control events that change the simulation (`ctl/events`), and, if asked, the particles
-//! (`particles`, as `foxglove.PointCloud`). The scene (file text, overrides, fingerprint) is the metadata record
-//! [`SCENE_METADATA`]. Log time is simulated time in ns (after a `ctl/reset` it starts again from 0: read in file
-//! order, not log-time order). Chunks are zstd-compressed and finished at least every
+//! (`particles`, as `foxglove.PointCloud`; topics are spelt `/gauges`, see [`Topic::mcap_topic`](crate::wire::Topic::mcap_topic)). The scene (file text, overrides, fingerprint) is the metadata record
+//! [`SCENE_METADATA`]. Log time is simulated time in ns and never goes back: after a `ctl/reset` it goes on
+//! from the last log time written (a new episode, which `status` counts; the messages' `t_s` starts again from 0). Chunks are zstd-compressed and finished at least every
 //! [`FLUSH_INTERVAL`] of wall time, so a killed process leaves a file readable up to its last finished chunk.
 //!
 //! [`drive`] runs a new simulation with a recording's commands and control events, advancing to each recorded

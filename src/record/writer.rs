@@ -34,6 +34,10 @@ pub struct Recorder {
     /// Record the particles every this many seconds of simulated time (`None`: never).
     particles_every_s: Option<f64>,
     next_particles_s: f64,
+    /// Log time (ns) of simulated time 0 in this episode: the last log time written before the reset.
+    episode_start_ns: u64,
+    /// The latest log time written (ns).
+    last_log_ns: u64,
 }
 
 fn mcap_err(path: &Path) -> impl Fn(mcap::McapError) -> String + '_ {
@@ -102,7 +106,20 @@ impl Recorder {
             dirty: false,
             particles_every_s,
             next_particles_s: 0.0,
+            episode_start_ns: 0,
+            last_log_ns: 0,
         })
+    }
+
+    /// A `ctl/reset`: simulated time starts again from 0, log time goes on from the last one written.
+    pub fn new_episode(&mut self) {
+        self.episode_start_ns = self.last_log_ns;
+        self.next_particles_s = 0.0;
+    }
+
+    /// The log time (ns) of simulated time `t_s` in this episode.
+    pub fn log_time(&self, t_s: f64) -> u64 {
+        self.episode_start_ns + log_time_ns(t_s)
     }
 
     pub fn path(&self) -> &Path {
@@ -120,6 +137,7 @@ impl Recorder {
         let Some(&channel_id) = self.channels.get(&topic) else {
             return Ok(());
         };
+        let log_time = self.log_time(t_s);
         let Some(w) = self.writer.as_mut() else {
             return Err(format!(
                 "{}: the recording is finished",
@@ -127,7 +145,7 @@ impl Recorder {
             ));
         };
         self.sequence = self.sequence.wrapping_add(1);
-        let log_time = log_time_ns(t_s);
+        self.last_log_ns = self.last_log_ns.max(log_time);
         w.write_to_known_channel(
             &mcap::records::MessageHeader {
                 channel_id,
@@ -182,7 +200,8 @@ impl Recorder {
             return Ok(());
         }
         self.next_particles_s = (((t / every) + 1e-9).floor() + 1.0) * every;
-        self.write(Topic::Particles, t, &PointCloud::of(t, flume.particles()))
+        let cloud = PointCloud::of(self.log_time(t), flume.particles());
+        self.write(Topic::Particles, t, &cloud)
     }
 
     /// Finish the current chunk and flush to the file.

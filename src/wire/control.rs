@@ -48,6 +48,9 @@ pub struct StatusMsg {
     pub dropped_inbound: u64,
     /// The last error: a blow-up, a rejected command, or a refused control request.
     pub last_error: Option<String>,
+    /// Episodes begun before this one: 0 until the first `ctl/reset`, one more at each (version 2 added it, so
+    /// that a recording's log time, which never goes back, still tells its episodes apart).
+    pub episode: u64,
     /// The component's own counters (time, step, dt, particles, accepted and rejected commands by reason,
     /// fluid particles lost through the open top or end).
     #[serde(flatten)]

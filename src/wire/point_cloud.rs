@@ -57,8 +57,8 @@ pub struct PackedElementField {
 }
 
 impl PointCloud {
-    /// The particles now, at simulated time `t_s`.
-    pub fn of(t_s: f64, ps: &crate::sph::Particles) -> PointCloud {
+    /// The particles now, stamped `stamp_ns` (the recording's log time, which never goes back).
+    pub fn of(stamp_ns: u64, ps: &crate::sph::Particles) -> PointCloud {
         const NAMES: [&str; 7] = ["x", "y", "z", "vx", "vy", "p", "fluid"];
         let mut bytes = Vec::with_capacity(ps.len() * 4 * NAMES.len());
         for i in 0..ps.len() {
@@ -75,7 +75,7 @@ impl PointCloud {
                 bytes.extend_from_slice(&(v as f32).to_le_bytes());
             }
         }
-        let ns = (t_s.max(0.0) * 1e9).round() as u64;
+        let ns = stamp_ns;
         PointCloud {
             timestamp: Timestamp {
                 sec: (ns / 1_000_000_000) as u32,

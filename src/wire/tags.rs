@@ -31,7 +31,7 @@ macro_rules! schema_tag {
 schema_tag!(PaddleCmdSchema, "sphflume.paddle_cmd.v1");
 schema_tag!(GaugesSchema, V2, "sphflume.gauges.v2");
 schema_tag!(WallLoadsSchema, V2, "sphflume.wall_loads.v2");
-schema_tag!(StatusSchema, "sphflume.status.v1");
+schema_tag!(StatusSchema, V2, "sphflume.status.v2");
 schema_tag!(StepRequestSchema, "sphflume.step_request.v1");
 schema_tag!(ControlReplySchema, V2, "sphflume.control_reply.v2");
 schema_tag!(RejectedSchema, "sphflume.rejected.v1");

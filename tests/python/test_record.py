@@ -208,7 +208,8 @@ def test_killed_node_leaves_a_recording_readable_to_its_last_chunk(tmp_path):
 
 def test_lockstep_recording_with_commands_replays_and_republishes(tmp_path):
     rec = tmp_path / "lock.mcap"
-    with sphflume.Node(SCENE, "--record", str(rec), node_id="rec1", binary=BIN) as node, node.client() as ctl:
+    with sphflume.Node(SCENE, "--record", str(rec), "--record-particles", "0.1", node_id="rec1",
+                       binary=BIN) as node, node.client() as ctl:
         for k in range(1, 21):
             t = 0.02 * k
             ctl.command(t, 0.005 * (1 - math.cos(10 * t)), 0.05 * math.sin(10 * t))
@@ -227,7 +228,16 @@ def test_lockstep_recording_with_commands_replays_and_republishes(tmp_path):
     assert [len(e) for e in recording.series().episodes()] == [21, 6]  # t = 0 and 20 steps; reset, 5 steps
     cmds = recording.command_arrays()
     assert np.array_equal(cmds["t_s"][:20], 0.02 * np.arange(1, 21)) and cmds["x_m"][-1] == 0.001
-    assert cmds["applied_s"][-1] == 0.0  # put after the reset, at t = 0
+    # Log time never goes back: the episode after the reset starts at the last log time before it (t = 0.4 s),
+    # and every status says its episode; each point cloud is stamped with its log time.
+    log = [r.log_time_ns for r in recording.records]
+    assert log == sorted(log) and log[-1] == round(0.5e9)
+    assert round(cmds["applied_s"][-1], 9) == 0.4  # put after the reset, at t = 0 of the second episode
+    episodes = [(r.log_time_ns, r.message.episode, r.message.t_s) for r in recording.records if r.topic == "/status"]
+    assert [e for _, e, _ in episodes] == sorted(e for _, e, _ in episodes) and episodes[-1][1] == 1
+    assert all(lt == round(t * 1e9) + (0 if e == 0 else round(0.4e9)) for lt, e, t in episodes)
+    clouds = [(r.log_time_ns, r.message.timestamp) for r in recording.records if r.topic == "/particles"]
+    assert len(clouds) >= 6 and all(lt == ts.sec * 10**9 + ts.nsec for lt, ts in clouds)
     rc, report = drive(rec)
     assert rc == 0 and report["bit_identical"] and report["commands"] == 21 and report["resets"] == 1
 
@@ -235,6 +245,8 @@ def test_lockstep_recording_with_commands_replays_and_republishes(tmp_path):
     port = sphflume.free_port()
     s = sphflume.open_session(listen=[f"tcp/127.0.0.1:{port}"])
     got = sphflume.Collector(s, "rec1")
+    encodings = []  # zenoh puts carry their encoding
+    raw = s.declare_subscriber(sphflume.node_key("rec1", "**"), lambda sample: encodings.append(str(sample.encoding)))
     try:
         r = subprocess.run([BIN, "replay", str(rec), "--speed", "0", "--connect", f"tcp/127.0.0.1:{port}"],
                            capture_output=True, text=True, timeout=TIMEOUT * 3)
@@ -243,6 +255,8 @@ def test_lockstep_recording_with_commands_replays_and_republishes(tmp_path):
         assert summary["subscriber_found"] and summary["id"] == "rec1"
         assert got.wait(topics.count("/gauges"), TIMEOUT) and not got.invalid
         assert got.gauges == recording.gauges and got.loads == recording.loads
+        assert len(encodings) >= len(recording.records) - 1 and set(encodings) == {"application/json"}, encodings[:3]
     finally:
+        raw.undeclare()
         got.close()
         s.close()

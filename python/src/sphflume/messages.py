@@ -216,9 +216,10 @@ class SimError:
     particle: int | None = None
 
 
-@message("sphflume.status.v1")
+@message("sphflume.status.v2")
 class Status(Message):
-    """`status`: time, step, particles, mode, command counters by reason and the last error."""
+    """`status`: time, step, particles, mode, command counters by reason, the last error, and the episode (resets
+    so far)."""
 
     id: str
     mode: Mode
@@ -226,6 +227,7 @@ class Status(Message):
     finished: bool
     lag_s: float
     dropped_inbound: int
+    episode: int
     t_s: float
     step: int
     dt_s: float

@@ -3,8 +3,10 @@
 
 Messages are read as a stream, in file order: a recording cut short (a killed process leaves no footer) is read up
 to its last finished chunk, and what stopped the reader is kept in `error`. Each channel is taken by its schema
-name, not its topic, so the reader does not depend on how topics are spelt. Log time is simulated time in ns; after
-a `ctl/reset` it starts again (`Series.episodes` splits there)."""
+name, not its topic, so the reader does not depend on how topics are spelt (`/gauges`, or `gauges` in recordings
+made before the `/`). Log time is simulated time in ns, and never goes back: after a `ctl/reset` it goes on from
+the last log time (a new episode, counted in `Status.episode`), while the messages' `t_s` starts again from 0
+(`Series.episodes` splits there)."""
 
 from __future__ import annotations
 
@@ -98,7 +100,8 @@ class Recording:
         return Series.from_messages(self.gauges, self.loads)
 
     def command_arrays(self) -> dict[str, np.ndarray]:
-        """The recorded paddle commands: `applied_s` (the simulated time each arrived), `t_s`, `x_m`, `u_m_s`."""
+        """The recorded paddle commands: `applied_s` (the log time each arrived, in s: the simulated
+        time in the first episode), `t_s`, `x_m`, `u_m_s`."""
         rs = [r for r in self.records if r.schema == PaddleCmd.SCHEMA]
         return {
             "applied_s": np.array([r.log_time_ns * 1e-9 for r in rs]),

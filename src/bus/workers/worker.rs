@@ -126,7 +126,10 @@ impl Worker {
                                 t0.elapsed().as_secs_f64()
                             ));
                             let bytes = serde_json::to_vec(&reply).expect("a reply serialises");
-                            let _ = query.reply(keys.run(), bytes).wait();
+                            let _ = query
+                                .reply(keys.run(), bytes)
+                                .encoding(zenoh::bytes::Encoding::APPLICATION_JSON)
+                                .wait();
                         }
                         Err((req_id, reason)) => {
                             log(&format!("refused request {req_id:?}: {reason}"));
