@@ -139,7 +139,7 @@ pub fn drive(path: &Path) -> Result<DriveReport, String> {
             path.display()
         ));
     };
-    let scene = rs.scene()?;
+    let scene = rs.scene_from(&rec.attachments)?;
     let mut c = Component::new(scene);
     let mut report = DriveReport {
         recording: path.to_path_buf(),

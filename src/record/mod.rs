@@ -5,7 +5,8 @@
 //! command refused before the component (`paddle/cmd/rejected`), every output (`gauges`, `wall/loads`),
 //! `status`, control events that change the simulation (`ctl/events`), and, if asked, the particles
 //! (`particles`, as `foxglove.PointCloud`; topics are spelt `/gauges`, see [`Topic::mcap_topic`](crate::wire::Topic::mcap_topic)). The scene (file text, overrides, fingerprint) is the metadata record
-//! [`SCENE_METADATA`]. Log time is simulated time in ns and never goes back: after a `ctl/reset` it goes on
+//! [`SCENE_METADATA`]; the scene file and the paddle time series it names are attachments, which `replay
+//! --drive` reads when present. Log time is simulated time in ns and never goes back: after a `ctl/reset` it goes on
 //! from the last log time written (a new episode, which `status` counts; the messages' `t_s` starts again from 0). Chunks are zstd-compressed and finished at least every
 //! [`FLUSH_INTERVAL`] of wall time, so a killed process leaves a file readable up to its last finished chunk.
 //!
@@ -26,7 +27,7 @@ mod writer;
 pub use batch::RunRecorder;
 pub use drive::{decode, drive, Decoded, DriveReport};
 pub use reader::{read, read_bytes, Recorded, Recording, MAX_CHUNK_EXPANSION};
-pub use scene::{load_scene, RecordedScene, SCENE_METADATA};
+pub use scene::{load_scene, referenced_files, relative_name, RecordedScene, TempDir, SCENE_METADATA};
 pub use writer::{log_time_ns, Recorder, CHUNK_BYTES, FLUSH_INTERVAL};
 
 #[cfg(test)]

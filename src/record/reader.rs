@@ -18,6 +18,8 @@ pub struct Recorded {
 pub struct Recording {
     pub scene: Option<RecordedScene>,
     pub messages: Vec<Recorded>,
+    /// Attachments (name, bytes): the scene file and the files it names (its paddle time series).
+    pub attachments: Vec<(String, Vec<u8>)>,
     /// Why reading stopped before the end (a file cut short by a killed process), if it did.
     pub truncated: Option<String>,
 }
@@ -104,6 +106,7 @@ pub fn read_bytes(bytes: &[u8]) -> Result<Recording, String> {
     let mut rec = Recording {
         scene: None,
         messages: Vec::new(),
+        attachments: Vec::new(),
         truncated: None,
     };
     let (bytes, damaged) = plausible_prefix(bytes);
@@ -150,6 +153,9 @@ pub fn read_bytes(bytes: &[u8]) -> Result<Recording, String> {
                     mode: g("mode"),
                     version: g("version"),
                 });
+            }
+            Ok(mcap::records::Record::Attachment { header, data, .. }) => {
+                rec.attachments.push((header.name, data.into_owned()));
             }
             Ok(mcap::records::Record::DataEnd(_)) => break,
             Ok(_) => {}

@@ -40,6 +40,28 @@ pub struct Recorder {
     last_log_ns: u64,
 }
 
+/// The scene file (by its file name) and the files it names (by the names it uses), so that `replay --drive`
+/// needs nothing but the recording: (name, media type, bytes).
+fn attachments(scene: &SceneInfo) -> Result<Vec<(String, &'static str, Vec<u8>)>, String> {
+    let source = Path::new(&scene.source);
+    let Some(name) = source.file_name().map(|n| n.to_string_lossy().into_owned()) else {
+        return Ok(Vec::new());
+    };
+    let json = source.extension().is_some_and(|e| e == "json");
+    let media = if json { "application/json" } else { "application/toml" };
+    let mut v = vec![(name, media, scene.text.clone().into_bytes())];
+    let parsed = crate::scene::Scene::from_text(source, &scene.text, &scene.overrides)
+        .map_err(|e| e.to_string())?;
+    for f in super::scene::referenced_files(&parsed) {
+        let p = source.parent().unwrap_or(Path::new(".")).join(&f);
+        let data = std::fs::read(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+        if super::scene::relative_name(&f).is_ok() {
+            v.push((f, "text/csv", data));
+        }
+    }
+    Ok(v)
+}
+
 fn mcap_err(path: &Path) -> impl Fn(mcap::McapError) -> String + '_ {
     move |e| format!("{}: MCAP: {e}", path.display())
 }
@@ -83,6 +105,16 @@ impl Recorder {
             metadata: meta,
         })
         .map_err(mcap_err(path))?;
+        for (name, media_type, data) in attachments(scene)? {
+            w.attach(&mcap::Attachment {
+                log_time: 0,
+                create_time: 0,
+                name,
+                media_type: media_type.into(),
+                data: data.into(),
+            })
+            .map_err(mcap_err(path))?;
+        }
         let mut channels = BTreeMap::new();
         for t in Topic::ALL {
             if t == Topic::Particles && particles_every_s.is_none() {

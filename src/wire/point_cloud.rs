@@ -4,8 +4,9 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// Foxglove's `foxglove.PointCloud` (JSON encoding: `data` is base64), so a recording opens in Foxglove as is.
-/// Recorded on `particles`: one point per particle with `x`, `y`, `z` (= 0), `vx`, `vy` (m/s), `p` (Pa) and
-/// `fluid` (1 fluid, 0 boundary), all float32.
+/// Recorded on `/particles`: one point per particle standing in the x–z plane of Foxglove's z-up 3D view (the
+/// flume's (x, y) is the point (x, 0, y)), with `x`, `y` (= 0), `z` (m), `vx`, `vz` (m/s), `pressure` (Pa, the
+/// field to colour by) and `fluid` (1 fluid, 0 boundary), all float32, in frame `flume`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[schemars(rename = "foxglove.PointCloud")]
 pub struct PointCloud {
@@ -59,14 +60,14 @@ pub struct PackedElementField {
 impl PointCloud {
     /// The particles now, stamped `stamp_ns` (the recording's log time, which never goes back).
     pub fn of(stamp_ns: u64, ps: &crate::sph::Particles) -> PointCloud {
-        const NAMES: [&str; 7] = ["x", "y", "z", "vx", "vy", "p", "fluid"];
+        const NAMES: [&str; 7] = ["x", "y", "z", "vx", "vz", "pressure", "fluid"];
         let mut bytes = Vec::with_capacity(ps.len() * 4 * NAMES.len());
         for i in 0..ps.len() {
             let fluid = matches!(ps.kind(i), crate::sph::ParticleKind::Fluid);
             for v in [
                 ps.x[i],
-                ps.y[i],
                 0.0,
+                ps.y[i],
                 ps.vx[i],
                 ps.vy[i],
                 ps.p[i],

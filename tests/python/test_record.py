@@ -70,13 +70,18 @@ def test_run_record_is_a_valid_mcap_with_the_scene_and_replays_bit_identically(t
     run = json.loads((tmp_path / "out" / "summary.json").read_text())
     (t0, first), *_, (t_last, last) = recording.particles()
     assert (t0, t_last) == (0.0, 0.3) and len(first) == len(last) == run["particles"]
-    assert first.dtype.names == ("x", "y", "z", "vx", "vy", "p", "fluid")
+    # Foxglove's z-up view: the flume's (x, y) stands as (x, 0, y) in frame `flume`, coloured by `pressure`.
+    assert first.dtype.names == ("x", "y", "z", "vx", "vz", "pressure", "fluid")
+    assert {c.frame_id for c in clouds} == {"flume"} and all(f.type == 7 for f in clouds[0].fields)
+    assert [f.offset for f in clouds[0].fields] == [0, 4, 8, 12, 16, 20, 24]
     assert int(first["fluid"].sum()) == run["fluid_particles"] and set(np.unique(first["fluid"])) == {0.0, 1.0}
     fluid = first[first["fluid"] == 1]
     length = tomllib.loads(SCENE.read_text())["tank"]["length_m"]
-    assert np.all(first["z"] == 0) and 0 < fluid["x"].min() < fluid["x"].max() < length
+    height = tomllib.loads(SCENE.read_text())["tank"]["height_m"]
+    assert np.all(first["y"] == 0) and 0 < fluid["x"].min() < fluid["x"].max() < length
+    assert 0 < fluid["z"].min() < fluid["z"].max() < height and last[last["fluid"] == 1]["pressure"].max() > 0
     x = np.frombuffer(base64.b64decode(clouds[0].data), "<f4").reshape(-1, 7)
-    assert np.array_equal(x[:, 5], first["p"]) and np.array_equal(x[:, 0], first["x"])
+    assert np.array_equal(x[:, 5], first["pressure"]) and np.array_equal(x[:, 0], first["x"])
     rc, report = drive(rec)
     assert rc == 0 and report["bit_identical"] and report["max_abs_difference"] == 0.0
     assert report["outputs_compared"] == 2 * rows
@@ -260,3 +265,28 @@ def test_lockstep_recording_with_commands_replays_and_republishes(tmp_path):
         raw.undeclare()
         got.close()
         s.close()
+
+
+def test_the_scene_and_its_paddle_series_are_attachments_so_replay_needs_no_other_file(tmp_path):
+    """`run --record` attaches the scene file and the paddle time series it names; `replay --drive` reads them
+    from the recording once the originals are gone."""
+    scene = SCENE.parent / "time_series_paddle.toml"
+    series = SCENE.parent / tomllib.loads(scene.read_text())["paddle"]["motion"]["file"]
+    work = tmp_path / "scene"
+    work.mkdir()
+    for f in (scene, series):
+        (work / f.name).write_bytes(f.read_bytes())
+    rec = tmp_path / "series.mcap"
+    r = subprocess.run([BIN, "run", str(work / scene.name), "--set", "run.end_time_s=0.1", "--set",
+                        "run.output_interval_s=0.05", "--out", str(tmp_path / "out"), "--record", str(rec), "--quiet"],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    with open(rec, "rb") as f:
+        attached = {a.name: (a.media_type, a.data) for a in make_reader(f).iter_attachments()}
+    assert attached == {scene.name: ("application/toml", scene.read_bytes()),
+                        series.name: ("text/csv", series.read_bytes())}
+    for f in work.iterdir():
+        f.unlink()
+    work.rmdir()
+    rc, report = drive(rec)
+    assert rc == 0 and report["bit_identical"] and report["outputs_compared"] == 6, report

@@ -112,7 +112,7 @@ class Recording:
 
     def particles(self) -> list[tuple[float, np.ndarray]]:
         """Every recorded particle snapshot: (time in s, a structured array with one field per point field, e.g.
-        `x`, `y`, `vx`, `vy`, `p`, `fluid`)."""
+        `x`, `y` (0), `z` (the flume's height, Foxglove's z up), `vx`, `vz`, `pressure`, `fluid`)."""
         return [((c.timestamp.sec * 1_000_000_000 + c.timestamp.nsec) / 1e9, points(c)) for c in self.of(PointCloud)]
 
 

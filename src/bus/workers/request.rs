@@ -6,13 +6,7 @@ use crate::wire::{PointSpec, WorkRequest, WorkRequestSchema};
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// The files a validated scene refers to (its paddle time series), by the name the scene uses.
-pub fn referenced_files(scene: &Scene) -> Vec<String> {
-    match &scene.paddle_motion {
-        crate::sph::PaddleMotion::TimeSeries { file, .. } => vec![file.clone()],
-        _ => vec![],
-    }
-}
+pub use crate::record::referenced_files;
 
 /// A request for `scene_path` with `overrides` (and `point`, if any), the files it names embedded.
 pub fn request(

@@ -5,7 +5,8 @@ use crate::run::RunError;
 use crate::scene::Scene;
 use crate::studies::sweep::{point_from_text, SweepCase};
 use crate::wire::{parse_work_request, PointResult, WorkReply, WorkRequest};
-use std::path::{Component, Path, PathBuf};
+use crate::record::{relative_name, TempDir};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
@@ -25,30 +26,6 @@ pub(super) struct Serving {
     pub(super) requests: AtomicU64,
 }
 
-/// A name the request may use for a file: relative, plain components, no `..`.
-fn relative_name(name: &str) -> Result<PathBuf, String> {
-    let p = Path::new(name);
-    let ok = !name.is_empty()
-        && name.len() <= 255
-        && p.components().all(|c| matches!(c, Component::Normal(_)));
-    if ok {
-        Ok(p.to_path_buf())
-    } else {
-        Err(format!(
-            "file name {name:?}: a relative path of plain components (no '..', not absolute)"
-        ))
-    }
-}
-
-/// A temporary directory, removed on drop.
-struct TempDir(PathBuf);
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
 impl Serving {
     /// Run one request: the reply and what was run, or the request's id and why it was refused.
     pub(super) fn handle(&self, payload: &[u8]) -> Result<(WorkReply, String), (String, String)> {
@@ -66,23 +43,17 @@ impl Serving {
         }
         relative_name(&req.scene_name).map_err(|e| format!("scene_name: {e}"))?;
         let n = self.requests.fetch_add(1, Ordering::AcqRel);
-        let dir = TempDir(std::env::temp_dir().join(format!(
+        let dir = std::env::temp_dir().join(format!(
             "sphflume-worker-{}-{}-{n}",
             self.id,
             std::process::id()
-        )));
-        let _ = std::fs::remove_dir_all(&dir.0);
-        std::fs::create_dir_all(&dir.0).map_err(|e| format!("{}: {e}", dir.0.display()))?;
-        for (name, text) in &req.files {
-            let p = dir
-                .0
-                .join(relative_name(name).map_err(|e| format!("files: {e}"))?);
-            if let Some(parent) = p.parent() {
-                std::fs::create_dir_all(parent)
-                    .map_err(|e| format!("{}: {e}", parent.display()))?;
-            }
-            std::fs::write(&p, text).map_err(|e| format!("{}: {e}", p.display()))?;
-        }
+        ));
+        let files: Vec<(&str, &[u8])> = req
+            .files
+            .iter()
+            .map(|(n, t)| (n.as_str(), t.as_bytes()))
+            .collect();
+        let dir = TempDir::with_files(dir, &files)?;
         // Error messages name the scene as the sender did, not the worker's temporary copy.
         let path = dir.0.join(&req.scene_name);
         let unpath = |s: String| s.replace(&format!("{}/", dir.0.display()), "");
