@@ -85,6 +85,20 @@ def test_run_record_is_a_valid_mcap_with_the_scene_and_replays_bit_identically(t
     rc, report = drive(rec)
     assert rc == 0 and report["bit_identical"] and report["max_abs_difference"] == 0.0
     assert report["outputs_compared"] == 2 * rows
+    # The shipped Foxglove layout plots what this recording holds: each path's topic, field and probe name, and
+    # the point cloud coloured by one of its fields.
+    layout = json.loads((SCENE.parents[1] / "foxglove" / "sphflume.json").read_text())
+    names = {p.name for g in recording.gauges[:1] + recording.loads[:1] for p in getattr(g, "gauges", None) or g.loads}
+    for key, panel in layout["configById"].items():
+        for path in panel.get("paths", []):
+            topic, _, rest = path["value"].partition(".")
+            assert topic in topics and rest.split("[")[0].split(".")[0] in json.loads(
+                next(r.data for r in recording.records if r.topic == topic)), path
+            if "name==" in rest:
+                assert rest.split('"')[1] in names, path
+    cloud = layout["configById"]["3D!particles"]["topics"]["/particles"]
+    assert cloud["colorField"] == "pressure" in first.dtype.names
+    assert layout["configById"]["3D!particles"]["followTf"] == clouds[0].frame_id
 
 
 def test_every_probe_of_a_beach_scene_is_recorded_written_and_replayed(tmp_path):
