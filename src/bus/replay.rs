@@ -1,6 +1,7 @@
 //! `sphflume replay FILE.mcap`: republish a recording onto zenoh, under the recorded node id (or another), at
 //! the recorded pace scaled by `speed` (0: as fast as possible). Messages go out in file order; the pause before
-//! each is its log-time advance over the one before (none after a reset, where log time starts again).
+//! each is its log-time advance over the one before (none where log time went back, in a recording made before
+//! log time went on across resets).
 
 use super::config::{zenoh_config, NetOptions};
 use super::keys::Keys;
@@ -47,14 +48,15 @@ pub fn republish(
     for t in Topic::ALL {
         let p = session
             .declare_publisher(keys.topic(t))
+            .encoding(zenoh::bytes::Encoding::APPLICATION_JSON)
             .congestion_control(zenoh::qos::CongestionControl::Block)
             .wait()
             .map_err(|e| format!("zenoh: declare a publisher: {e}"))?;
-        publishers.insert(t.name(), p);
+        publishers.insert(t, p);
     }
     let deadline = Instant::now() + wait_for_subscriber;
     let subscriber_found = loop {
-        let m = publishers[Topic::Gauges.name()]
+        let m = publishers[&Topic::Gauges]
             .matching_status()
             .wait()
             .map(|m| m.matching())
@@ -69,7 +71,7 @@ pub fn republish(
     let mut prev: Option<u64> = None;
     let mut pace_wall = Duration::ZERO;
     for m in &rec.messages {
-        let Some(p) = publishers.get(m.topic.as_str()) else {
+        let Some(p) = Topic::from_mcap_topic(&m.topic).and_then(|t| publishers.get(&t)) else {
             skipped += 1;
             continue;
         };

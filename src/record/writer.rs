@@ -34,6 +34,32 @@ pub struct Recorder {
     /// Record the particles every this many seconds of simulated time (`None`: never).
     particles_every_s: Option<f64>,
     next_particles_s: f64,
+    /// Log time (ns) of simulated time 0 in this episode: the last log time written before the reset.
+    episode_start_ns: u64,
+    /// The latest log time written (ns).
+    last_log_ns: u64,
+}
+
+/// The scene file (by its file name) and the files it names (by the names it uses), so that `replay --drive`
+/// needs nothing but the recording: (name, media type, bytes).
+fn attachments(scene: &SceneInfo) -> Result<Vec<(String, &'static str, Vec<u8>)>, String> {
+    let source = Path::new(&scene.source);
+    let Some(name) = source.file_name().map(|n| n.to_string_lossy().into_owned()) else {
+        return Ok(Vec::new());
+    };
+    let json = source.extension().is_some_and(|e| e == "json");
+    let media = if json { "application/json" } else { "application/toml" };
+    let mut v = vec![(name, media, scene.text.clone().into_bytes())];
+    let parsed = crate::scene::Scene::from_text(source, &scene.text, &scene.overrides)
+        .map_err(|e| e.to_string())?;
+    for f in super::scene::referenced_files(&parsed) {
+        let p = source.parent().unwrap_or(Path::new(".")).join(&f);
+        let data = std::fs::read(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+        if super::scene::relative_name(&f).is_ok() {
+            v.push((f, "text/csv", data));
+        }
+    }
+    Ok(v)
 }
 
 fn mcap_err(path: &Path) -> impl Fn(mcap::McapError) -> String + '_ {
@@ -79,6 +105,16 @@ impl Recorder {
             metadata: meta,
         })
         .map_err(mcap_err(path))?;
+        for (name, media_type, data) in attachments(scene)? {
+            w.attach(&mcap::Attachment {
+                log_time: 0,
+                create_time: 0,
+                name,
+                media_type: media_type.into(),
+                data: data.into(),
+            })
+            .map_err(mcap_err(path))?;
+        }
         let mut channels = BTreeMap::new();
         for t in Topic::ALL {
             if t == Topic::Particles && particles_every_s.is_none() {
@@ -88,7 +124,7 @@ impl Recorder {
                 .add_schema(t.schema_name(), "jsonschema", t.schema_json().as_bytes())
                 .map_err(mcap_err(path))?;
             let ch = w
-                .add_channel(schema, t.name(), "json", &BTreeMap::new())
+                .add_channel(schema, t.mcap_topic(), "json", &BTreeMap::new())
                 .map_err(mcap_err(path))?;
             channels.insert(t, ch);
         }
@@ -102,7 +138,20 @@ impl Recorder {
             dirty: false,
             particles_every_s,
             next_particles_s: 0.0,
+            episode_start_ns: 0,
+            last_log_ns: 0,
         })
+    }
+
+    /// A `ctl/reset`: simulated time starts again from 0, log time goes on from the last one written.
+    pub fn new_episode(&mut self) {
+        self.episode_start_ns = self.last_log_ns;
+        self.next_particles_s = 0.0;
+    }
+
+    /// The log time (ns) of simulated time `t_s` in this episode.
+    pub fn log_time(&self, t_s: f64) -> u64 {
+        self.episode_start_ns + log_time_ns(t_s)
     }
 
     pub fn path(&self) -> &Path {
@@ -120,6 +169,7 @@ impl Recorder {
         let Some(&channel_id) = self.channels.get(&topic) else {
             return Ok(());
         };
+        let log_time = self.log_time(t_s);
         let Some(w) = self.writer.as_mut() else {
             return Err(format!(
                 "{}: the recording is finished",
@@ -127,7 +177,7 @@ impl Recorder {
             ));
         };
         self.sequence = self.sequence.wrapping_add(1);
-        let log_time = log_time_ns(t_s);
+        self.last_log_ns = self.last_log_ns.max(log_time);
         w.write_to_known_channel(
             &mcap::records::MessageHeader {
                 channel_id,
@@ -182,7 +232,8 @@ impl Recorder {
             return Ok(());
         }
         self.next_particles_s = (((t / every) + 1e-9).floor() + 1.0) * every;
-        self.write(Topic::Particles, t, &PointCloud::of(t, flume.particles()))
+        let cloud = PointCloud::of(self.log_time(t), flume.particles());
+        self.write(Topic::Particles, t, &cloud)
     }
 
     /// Finish the current chunk and flush to the file.

@@ -60,9 +60,9 @@ def test_run_record_is_a_valid_mcap_with_the_scene_and_replays_bit_identically(t
     check_channels(recording)
     topics = [r.topic for r in recording.records]
     rows = len(open(tmp_path / "out" / "series.csv").read().splitlines()) - 1
-    assert topics.count("gauges") == rows == topics.count("wall/loads") == topics.count("status")
+    assert topics.count("/gauges") == rows == topics.count("/wall/loads") == topics.count("/status")
     # Log time is simulated time in ns.
-    g = [(r.log_time_ns, r.message.t_s) for r in recording.records if r.topic == "gauges"]
+    g = [(r.log_time_ns, r.message.t_s) for r in recording.records if r.topic == "/gauges"]
     assert all(lt == round(t * 1e9) for lt, t in g)
     clouds = recording.of(sphflume.PointCloud)
     assert len(clouds) == 4 and clouds[0].point_stride == 28
@@ -70,16 +70,35 @@ def test_run_record_is_a_valid_mcap_with_the_scene_and_replays_bit_identically(t
     run = json.loads((tmp_path / "out" / "summary.json").read_text())
     (t0, first), *_, (t_last, last) = recording.particles()
     assert (t0, t_last) == (0.0, 0.3) and len(first) == len(last) == run["particles"]
-    assert first.dtype.names == ("x", "y", "z", "vx", "vy", "p", "fluid")
+    # Foxglove's z-up view: the flume's (x, y) stands as (x, 0, y) in frame `flume`, coloured by `pressure`.
+    assert first.dtype.names == ("x", "y", "z", "vx", "vz", "pressure", "fluid")
+    assert {c.frame_id for c in clouds} == {"flume"} and all(f.type == 7 for f in clouds[0].fields)
+    assert [f.offset for f in clouds[0].fields] == [0, 4, 8, 12, 16, 20, 24]
     assert int(first["fluid"].sum()) == run["fluid_particles"] and set(np.unique(first["fluid"])) == {0.0, 1.0}
     fluid = first[first["fluid"] == 1]
     length = tomllib.loads(SCENE.read_text())["tank"]["length_m"]
-    assert np.all(first["z"] == 0) and 0 < fluid["x"].min() < fluid["x"].max() < length
+    height = tomllib.loads(SCENE.read_text())["tank"]["height_m"]
+    assert np.all(first["y"] == 0) and 0 < fluid["x"].min() < fluid["x"].max() < length
+    assert 0 < fluid["z"].min() < fluid["z"].max() < height and last[last["fluid"] == 1]["pressure"].max() > 0
     x = np.frombuffer(base64.b64decode(clouds[0].data), "<f4").reshape(-1, 7)
-    assert np.array_equal(x[:, 5], first["p"]) and np.array_equal(x[:, 0], first["x"])
+    assert np.array_equal(x[:, 5], first["pressure"]) and np.array_equal(x[:, 0], first["x"])
     rc, report = drive(rec)
     assert rc == 0 and report["bit_identical"] and report["max_abs_difference"] == 0.0
     assert report["outputs_compared"] == 2 * rows
+    # The shipped Foxglove layout plots what this recording holds: each path's topic, field and probe name, and
+    # the point cloud coloured by one of its fields.
+    layout = json.loads((SCENE.parents[1] / "foxglove" / "sphflume.json").read_text())
+    names = {p.name for g in recording.gauges[:1] + recording.loads[:1] for p in getattr(g, "gauges", None) or g.loads}
+    for key, panel in layout["configById"].items():
+        for path in panel.get("paths", []):
+            topic, _, rest = path["value"].partition(".")
+            assert topic in topics and rest.split("[")[0].split(".")[0] in json.loads(
+                next(r.data for r in recording.records if r.topic == topic)), path
+            if "name==" in rest:
+                assert rest.split('"')[1] in names, path
+    cloud = layout["configById"]["3D!particles"]["topics"]["/particles"]
+    assert cloud["colorField"] == "pressure" in first.dtype.names
+    assert layout["configById"]["3D!particles"]["followTf"] == clouds[0].frame_id
 
 
 def test_every_probe_of_a_beach_scene_is_recorded_written_and_replayed(tmp_path):
@@ -139,25 +158,43 @@ def test_run_record_counts_splashes_in_every_status(tmp_path):
     assert lost[-1] == summary["lost_fluid_particles"] > 0, (lost, summary)
 
 
-def test_replay_drive_sees_a_changed_output(tmp_path):
-    rec = sphflume.read_recording(run_recorded(tmp_path, end="0.1"))
-    tampered = tmp_path / "tampered.mcap"
-    with open(tampered, "wb") as f:
+def rewrite(rec, path, topic=lambda t: t, change=lambda r: None):
+    """`rec` written again with the Python mcap writer: each channel's topic mapped by `topic`, each message's
+    bytes replaced by `change(record)` where that is not `None`."""
+    with open(path, "wb") as f:
         w = Writer(f, compression=CompressionType.ZSTD)
         w.start()
         w.add_metadata("sphflume.scene", rec.scene)
         ids = {}
-        changed = False
         for r in rec.records:
             if r.topic not in ids:
                 sid = w.register_schema(r.schema, "jsonschema", rec.schemas[r.schema])
-                ids[r.topic] = w.register_channel(r.topic, "json", sid)
-            data = r.data
-            if r.topic == "gauges" and not changed and r.message.t_s > 0.05:
-                r.message.gauges[1].value += 0.001
-                data, changed = r.message.to_json(), True
-            w.add_message(ids[r.topic], r.log_time_ns, data, r.publish_time_ns)
+                ids[r.topic] = w.register_channel(topic(r.topic), "json", sid)
+            data = change(r)
+            w.add_message(ids[r.topic], r.log_time_ns, r.data if data is None else data, r.publish_time_ns)
         w.finish()
+
+
+def test_replay_drive_sees_a_changed_output_and_reads_topics_without_a_slash(tmp_path):
+    rec = sphflume.read_recording(run_recorded(tmp_path, end="0.1"))
+    assert {r.topic for r in rec.records} >= {"/gauges", "/wall/loads", "/status", "/particles"}
+    assert all(r.topic.startswith("/") for r in rec.records)
+    # A recording made before topics had their `/` (`gauges`): replay still maps each topic and compares.
+    old = tmp_path / "old.mcap"
+    rewrite(rec, old, topic=lambda t: t.removeprefix("/"))
+    assert {r.topic for r in sphflume.read_recording(old).records} >= {"gauges", "wall/loads"}
+    rc, report = drive(old)
+    assert rc == 0 and report["bit_identical"] and report["outputs_compared"] == 2 * len(rec.gauges), report
+
+    tampered, changed = tmp_path / "tampered.mcap", []
+
+    def change(r):
+        if r.topic == "/gauges" and not changed and r.message.t_s > 0.05:
+            r.message.gauges[1].value += 0.001
+            changed.append(r)
+            return r.message.to_json()
+
+    rewrite(rec, tampered, change=change)
     assert changed
     rc, report = drive(tampered)
     assert rc == 4 and not report["bit_identical"]
@@ -181,16 +218,17 @@ def test_killed_node_leaves_a_recording_readable_to_its_last_chunk(tmp_path):
     recording = sphflume.read_recording(rec)
     topics = [r.topic for r in recording.records]
     print(f"killed recording: {size} bytes, {len(topics)} messages readable, ended by {recording.error!r}")
-    assert topics.count("gauges") >= 10 and topics.count("particles") >= 2
+    assert topics.count("/gauges") >= 10 and topics.count("/particles") >= 2
     check_channels(recording)
     rc, report = drive(rec)
     assert rc == 0 and report["bit_identical"], report
-    assert report["outputs_compared"] == topics.count("gauges") + topics.count("wall/loads")
+    assert report["outputs_compared"] == topics.count("/gauges") + topics.count("/wall/loads")
 
 
 def test_lockstep_recording_with_commands_replays_and_republishes(tmp_path):
     rec = tmp_path / "lock.mcap"
-    with sphflume.Node(SCENE, "--record", str(rec), node_id="rec1", binary=BIN) as node, node.client() as ctl:
+    with sphflume.Node(SCENE, "--record", str(rec), "--record-particles", "0.1", node_id="rec1",
+                       binary=BIN) as node, node.client() as ctl:
         for k in range(1, 21):
             t = 0.02 * k
             ctl.command(t, 0.005 * (1 - math.cos(10 * t)), 0.05 * math.sin(10 * t))
@@ -204,12 +242,21 @@ def test_lockstep_recording_with_commands_replays_and_republishes(tmp_path):
     assert recording.error is None
     check_channels(recording)
     topics = [r.topic for r in recording.records]
-    assert topics.count("paddle/cmd") == 21 and topics.count("paddle/cmd/rejected") == 1
-    assert topics.count("ctl/events") == 1
+    assert topics.count("/paddle/cmd") == 21 and topics.count("/paddle/cmd/rejected") == 1
+    assert topics.count("/ctl/events") == 1
     assert [len(e) for e in recording.series().episodes()] == [21, 6]  # t = 0 and 20 steps; reset, 5 steps
     cmds = recording.command_arrays()
     assert np.array_equal(cmds["t_s"][:20], 0.02 * np.arange(1, 21)) and cmds["x_m"][-1] == 0.001
-    assert cmds["applied_s"][-1] == 0.0  # put after the reset, at t = 0
+    # Log time never goes back: the episode after the reset starts at the last log time before it (t = 0.4 s),
+    # and every status says its episode; each point cloud is stamped with its log time.
+    log = [r.log_time_ns for r in recording.records]
+    assert log == sorted(log) and log[-1] == round(0.5e9)
+    assert round(cmds["applied_s"][-1], 9) == 0.4  # put after the reset, at t = 0 of the second episode
+    episodes = [(r.log_time_ns, r.message.episode, r.message.t_s) for r in recording.records if r.topic == "/status"]
+    assert [e for _, e, _ in episodes] == sorted(e for _, e, _ in episodes) and episodes[-1][1] == 1
+    assert all(lt == round(t * 1e9) + (0 if e == 0 else round(0.4e9)) for lt, e, t in episodes)
+    clouds = [(r.log_time_ns, r.message.timestamp) for r in recording.records if r.topic == "/particles"]
+    assert len(clouds) >= 6 and all(lt == ts.sec * 10**9 + ts.nsec for lt, ts in clouds)
     rc, report = drive(rec)
     assert rc == 0 and report["bit_identical"] and report["commands"] == 21 and report["resets"] == 1
 
@@ -217,14 +264,43 @@ def test_lockstep_recording_with_commands_replays_and_republishes(tmp_path):
     port = sphflume.free_port()
     s = sphflume.open_session(listen=[f"tcp/127.0.0.1:{port}"])
     got = sphflume.Collector(s, "rec1")
+    encodings = []  # zenoh puts carry their encoding
+    raw = s.declare_subscriber(sphflume.node_key("rec1", "**"), lambda sample: encodings.append(str(sample.encoding)))
     try:
         r = subprocess.run([BIN, "replay", str(rec), "--speed", "0", "--connect", f"tcp/127.0.0.1:{port}"],
                            capture_output=True, text=True, timeout=TIMEOUT * 3)
         assert r.returncode == 0, r.stderr
         summary = json.loads(r.stdout)
         assert summary["subscriber_found"] and summary["id"] == "rec1"
-        assert got.wait(topics.count("gauges"), TIMEOUT) and not got.invalid
+        assert got.wait(topics.count("/gauges"), TIMEOUT) and not got.invalid
         assert got.gauges == recording.gauges and got.loads == recording.loads
+        assert len(encodings) >= len(recording.records) - 1 and set(encodings) == {"application/json"}, encodings[:3]
     finally:
+        raw.undeclare()
         got.close()
         s.close()
+
+
+def test_the_scene_and_its_paddle_series_are_attachments_so_replay_needs_no_other_file(tmp_path):
+    """`run --record` attaches the scene file and the paddle time series it names; `replay --drive` reads them
+    from the recording once the originals are gone."""
+    scene = SCENE.parent / "time_series_paddle.toml"
+    series = SCENE.parent / tomllib.loads(scene.read_text())["paddle"]["motion"]["file"]
+    work = tmp_path / "scene"
+    work.mkdir()
+    for f in (scene, series):
+        (work / f.name).write_bytes(f.read_bytes())
+    rec = tmp_path / "series.mcap"
+    r = subprocess.run([BIN, "run", str(work / scene.name), "--set", "run.end_time_s=0.1", "--set",
+                        "run.output_interval_s=0.05", "--out", str(tmp_path / "out"), "--record", str(rec), "--quiet"],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    with open(rec, "rb") as f:
+        attached = {a.name: (a.media_type, a.data) for a in make_reader(f).iter_attachments()}
+    assert attached == {scene.name: ("application/toml", scene.read_bytes()),
+                        series.name: ("text/csv", series.read_bytes())}
+    for f in work.iterdir():
+        f.unlink()
+    work.rmdir()
+    rc, report = drive(rec)
+    assert rc == 0 and report["bit_identical"] and report["outputs_compared"] == 6, report
