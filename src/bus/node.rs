@@ -341,7 +341,8 @@ impl Sim {
                 if let Err(e) = query
                     .reply(query.key_expr().clone(), bytes)
                     .encoding(zenoh::bytes::Encoding::APPLICATION_JSON)
-                    .wait() {
+                    .wait()
+                {
                     self.last_error = Some(format!("zenoh: reply to ctl/{action}: {e}"));
                 }
             }

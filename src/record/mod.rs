@@ -27,7 +27,9 @@ mod writer;
 pub use batch::RunRecorder;
 pub use drive::{decode, drive, Decoded, DriveReport};
 pub use reader::{read, read_bytes, Recorded, Recording, MAX_CHUNK_EXPANSION};
-pub use scene::{load_scene, referenced_files, relative_name, RecordedScene, TempDir, SCENE_METADATA};
+pub use scene::{
+    load_scene, referenced_files, relative_name, RecordedScene, TempDir, SCENE_METADATA,
+};
 pub use writer::{log_time_ns, Recorder, CHUNK_BYTES, FLUSH_INTERVAL};
 
 #[cfg(test)]

@@ -31,7 +31,10 @@ impl RecordedScene {
     /// the attachments (the scene and the files it names) are written to a temporary directory and the scene is
     /// read from there. Without that attachment (a recording made before them), as [`RecordedScene::scene`].
     pub fn scene_from(&self, attachments: &[(String, Vec<u8>)]) -> Result<Scene, String> {
-        let Some(name) = Path::new(&self.source).file_name().map(|n| n.to_string_lossy()) else {
+        let Some(name) = Path::new(&self.source)
+            .file_name()
+            .map(|n| n.to_string_lossy())
+        else {
             return self.scene();
         };
         if !attachments.iter().any(|(n, _)| *n == name) {
@@ -86,7 +89,9 @@ impl TempDir {
         std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         let dir = TempDir(dir);
         for (name, data) in files {
-            let p = dir.0.join(relative_name(name).map_err(|e| format!("files: {e}"))?);
+            let p = dir
+                .0
+                .join(relative_name(name).map_err(|e| format!("files: {e}"))?);
             if let Some(parent) = p.parent() {
                 std::fs::create_dir_all(parent)
                     .map_err(|e| format!("{}: {e}", parent.display()))?;

@@ -48,7 +48,11 @@ fn attachments(scene: &SceneInfo) -> Result<Vec<(String, &'static str, Vec<u8>)>
         return Ok(Vec::new());
     };
     let json = source.extension().is_some_and(|e| e == "json");
-    let media = if json { "application/json" } else { "application/toml" };
+    let media = if json {
+        "application/json"
+    } else {
+        "application/toml"
+    };
     let mut v = vec![(name, media, scene.text.clone().into_bytes())];
     let parsed = crate::scene::Scene::from_text(source, &scene.text, &scene.overrides)
         .map_err(|e| e.to_string())?;

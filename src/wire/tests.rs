@@ -66,7 +66,11 @@ fn mcap_topics_start_with_a_slash_and_old_ones_still_map() {
     for t in Topic::ALL {
         assert_eq!(t.mcap_topic(), format!("/{}", t.name()));
         assert_eq!(Topic::from_mcap_topic(t.mcap_topic()), Some(t));
-        assert_eq!(Topic::from_mcap_topic(t.name()), Some(t), "a recording made before the `/`");
+        assert_eq!(
+            Topic::from_mcap_topic(t.name()),
+            Some(t),
+            "a recording made before the `/`"
+        );
     }
     assert_eq!(Topic::from_mcap_topic("//gauges"), None);
 }

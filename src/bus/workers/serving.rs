@@ -1,11 +1,11 @@
 //! One worker request carried out: parsed, its files written to a temporary directory under names checked to stay
 //! inside it, then run as `sphflume run` runs a scene or as `sphflume sweep` evaluates a point.
 
+use crate::record::{relative_name, TempDir};
 use crate::run::RunError;
 use crate::scene::Scene;
 use crate::studies::sweep::{point_from_text, SweepCase};
 use crate::wire::{parse_work_request, PointResult, WorkReply, WorkRequest};
-use crate::record::{relative_name, TempDir};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
