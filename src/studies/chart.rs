@@ -44,8 +44,11 @@ pub struct Frame<'a> {
 }
 
 /// The whole decades around `lo..hi` (both positive): the axis range that puts a labelled tick at each end.
+///
+/// Widened by a part in 10⁶: plotters finds its first tick as 10^⌈log₁₀ start⌉, and log₁₀ 0.1 rounds to
+/// −0.99999…, so a range starting exactly at 0.1 lost its ticks below 1 (a chart with a single y label).
 pub fn decades(lo: f64, hi: f64) -> Range<f64> {
-    10f64.powf(lo.log10().floor())..10f64.powf(hi.log10().ceil())
+    10f64.powf(lo.log10().floor()) * (1.0 - 1e-6)..10f64.powf(hi.log10().ceil()) * (1.0 + 1e-6)
 }
 
 /// Draw `frame` into the SVG file `out` (its folder created if missing), then `curves` on it, then the legend
