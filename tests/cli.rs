@@ -365,8 +365,9 @@ fn a_closed_stdout_is_not_a_panic() {
     );
 }
 
-/// `--target-error` reads the committed dam-break sweep: 2 % is first met at 20 particles per column height
-/// (dx = 0.01 m, error 1.72 %), so the seed's 0.2 m column runs at dx = 0.01 m and a 0.4 m column at 0.02 m.
+/// `--target-error` reads the committed dam-break sweep: 5 % is first met at 20 particles per column height
+/// (dx = 0.01 m, error 4.19 % on the laboratory's clock; 0.02 m gives 12.9 %), so the seed's 0.2 m column runs at
+/// dx = 0.01 m and a 0.4 m column at 0.02 m.
 #[test]
 fn target_error_picks_the_coarsest_spacing_of_the_sweep_that_meets_it() {
     let sweep = root().join("docs/sweep_dam_break/sweep.json");
@@ -381,7 +382,7 @@ fn target_error_picks_the_coarsest_spacing_of_the_sweep_that_meets_it() {
     let o = run_scene(
         &seed_scene(),
         &out,
-        &[&short[..], &["--target-error", "0.02", "--sweep", sweep]].concat(),
+        &[&short[..], &["--target-error", "0.05", "--sweep", sweep]].concat(),
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(summary_dx(&out), 0.01);
@@ -398,7 +399,7 @@ fn target_error_picks_the_coarsest_spacing_of_the_sweep_that_meets_it() {
                 "--set",
                 "tank.height_m=0.6",
             ],
-            &["--target-error", "0.02", "--sweep", sweep],
+            &["--target-error", "0.05", "--sweep", sweep],
         ]
         .concat(),
     );
