@@ -16,7 +16,8 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkCommand
 from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
 
-from busutil import BEACH, BIN, ROOT, TIMEOUT, Controller, Node
+import sphflume
+from expect import BEACH, BIN, ROOT, SCENE, TIMEOUT
 
 FMU_SCENE = ROOT / "examples" / "scenes" / "fmu_flume.toml"
 GORING = 'paddle.motion={method="solitary_goring1978",wave_height_m=0.03}'
@@ -187,14 +188,14 @@ def test_a_killed_run_leaves_a_valid_series(tmp_path):
 
 def test_serve_writes_snapshots_and_a_reset_continues_the_series(tmp_path):
     out = tmp_path / "out"
-    node = Node("--snapshots", "0.04", "--out", str(out))
+    node = sphflume.Node(SCENE, "--snapshots", "0.04", "--out", str(out), binary=BIN)
     try:
-        ctl = Controller(node)
-        for k in range(1, 5):
-            assert ctl.step(0.02)["ok"]
-        assert ctl.control("reset")["ok"]
-        assert ctl.step(0.02)["ok"]
-        ctl.close()
+        # A refused step or reset raises sphflume.ControlError with the node's reason.
+        with node.client() as ctl:
+            for _ in range(4):
+                ctl.step(0.02)
+            ctl.reset()
+            ctl.step(0.02)
     finally:
         assert node.stop() == 0
     times = [t for t, _, _ in snapshots(out)]
