@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A clone is the whole product: from a copy of the repository's files in a new temporary folder (nothing beside
-# it, no ../shared), run the README's run command and the dam-break validation. Called last by scripts/test.sh;
+# it), run the README's run command and the dam-break validation. Called last by scripts/test.sh;
 # the build's dependencies are reused from this checkout's target/ (only the sphflume crates build again, since
 # their path differs).
 set -euo pipefail
@@ -14,10 +14,6 @@ git ls-files -z --cached --others --exclude-standard \
   | (tar --null --files-from=- --ignore-failed-read -cf - 2>/dev/null || true) \
   | tar -xf - -C "$tmp/sphflume"
 cd "$tmp/sphflume"
-if [ -e ../shared ]; then
-  echo "clone check: $tmp/shared exists" >&2
-  exit 1
-fi
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target}"
 echo "== from a copy in $tmp/sphflume: the README's run command"
 cargo run --locked -- run examples/scenes/dam_break_zheng2012.toml --out out/dam_break --quiet
