@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test of sphflume on a fresh machine: builds the workspace once (dev profile, physics optimised),
-# runs the Rust tests, packages the FMUs, then creates .venv with the pinned Python test requirements and runs the Python tests
-# against the real binary.
+# runs the Rust tests, packages the FMUs, then creates .venv with the pinned Python test requirements, builds the
+# second FMI importer (tests/fmu/rust_fmi) and runs the Python tests against the real binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
@@ -22,7 +22,14 @@ fi
 .venv/bin/pip install --quiet --disable-pip-version-check -r requirements-test.txt
 # The Python client (python/), as a user installs it; the tests import it from .venv.
 .venv/bin/pip install --quiet --disable-pip-version-check ./python
-SPHFLUME_BIN="$PWD/target/debug/sphflume" SPHFLUME_FMU_DIR="$PWD/target/fmu" \
+
+echo "== A second FMI importer (tests/fmu/rust_fmi: the fmi crate)"
+# Its bindgen needs libclang: the libclang wheel from requirements-test.txt, with the C compiler's own headers
+# (stddef.h) on the include path. Same target dir, so the crates it shares with the workspace build once.
+LIBCLANG_PATH="$(.venv/bin/python -c 'import clang, pathlib; print(pathlib.Path(clang.__file__).parent / "native")')" \
+  BINDGEN_EXTRA_CLANG_ARGS="-I$(cc -print-file-name=include)" \
+  cargo build --locked --manifest-path tests/fmu/rust_fmi/Cargo.toml --target-dir target
+SPHFLUME_BIN="$PWD/target/debug/sphflume" SPHFLUME_FMU_DIR="$PWD/target/fmu" SPHFLUME_RUST_FMI="$PWD/target/debug/rust-fmi-drive" \
   .venv/bin/python -m pytest -q tests/python
 
 echo "== A copy of the repository alone (scripts/clone_check.sh)"

@@ -186,6 +186,49 @@ def test_fmu_reproduces_the_reference_results(version):
         assert np.abs(ref[g] - r[g]).max() < 1e-3, g
 
 
+RUST_FMI = os.environ.get("SPHFLUME_RUST_FMI", str(ROOT / "target" / "debug" / "rust-fmi-drive"))
+RUST_OUTPUTS = GAUGES + ["paddle_position_actual", "status", "rejected_commands"]
+
+
+@pytest.fixture(scope="module")
+def rust_runs():
+    """The same input through the second importer: the `fmi` crate (tests/fmu/rust_fmi, built by
+    scripts/test.sh), which reads the archive and modelDescription.xml and loads the library with its own code."""
+    assert pathlib.Path(RUST_FMI).exists(), f"{RUST_FMI} missing: scripts/test.sh builds tests/fmu/rust_fmi"
+    runs = {}
+    for v in FMUS:
+        r = subprocess.run([RUST_FMI, fmu_path(v), str(INPUT), str(STEP), str(STOP), ",".join(RUST_OUTPUTS)],
+                           capture_output=True, text=True, timeout=900)
+        assert r.returncode == 0, r.stderr
+        runs[v] = np.genfromtxt(r.stdout.splitlines(), delimiter=",", names=True)
+    return runs
+
+
+def test_second_importer_loads_both_fmus_and_matches_fmpy_to_the_bit(version, rust_runs):
+    """Two importers, one FMU: the same inputs at the same points give the same outputs, bit for bit (the
+    FMU is deterministic, so any difference is in how an importer reads the description or calls the FMU)."""
+    r, f = rust_runs[version], fmu_run(version)
+    assert r["time"].tobytes() == f["time"].tobytes()
+    for name in RUST_OUTPUTS:
+        assert r[name].tobytes() == f[name].astype(np.float64).tobytes(), name
+
+
+def test_second_importer_matches_sphflume_run(version, rust_runs, cli_run):
+    """The second importer's solitary wave against `sphflume run` on the same scene (the same bounds as
+    fmpy's run above), and its paddle one communication step behind the input."""
+    r = rust_runs[version]
+    assert (r["status"] == 0).all() and r["rejected_commands"][-1] == 0
+    inp = read_input()
+    assert np.abs(r["paddle_position_actual"] - np.interp(r["time"] - STEP, inp["time"],
+                                                          inp["paddle_position"])).max() < 1e-9
+    for g in GAUGES:
+        t_cli, h_cli = arrival_and_height(cli_run["t"], cli_run[g])
+        t_rs, h_rs = arrival_and_height(r["time"], r[g])
+        print(f"rust-fmi {version} {g}: arrival {t_rs:.4f} s vs {t_cli:.4f} s, height {h_rs:.5f} vs {h_cli:.5f} m")
+        assert abs(t_rs - t_cli) <= 0.05 * t_cli
+        assert abs(h_rs - h_cli) <= 0.05 * h_cli
+
+
 def open_fmu(version, tmp, instance="i"):
     """Extract once and instantiate (CS) with the low-level API."""
     path = fmu_path(version)
