@@ -25,7 +25,7 @@ fi
 
 echo "== A second FMI importer (tests/fmu/rust_fmi: the fmi crate)"
 # Its bindgen needs libclang: the libclang wheel from requirements-test.txt, with the C compiler's own headers
-# (stddef.h) on the include path. Same target dir, so the crates it shares with the workspace build once.
+# (stddef.h) on the include path. About 2 minutes on 2 cores.
 LIBCLANG_PATH="$(.venv/bin/python -c 'import clang, pathlib; print(pathlib.Path(clang.__file__).parent / "native")')" \
   BINDGEN_EXTRA_CLANG_ARGS="-I$(cc -print-file-name=include)" \
   cargo build --locked --manifest-path tests/fmu/rust_fmi/Cargo.toml --target-dir target
