@@ -508,7 +508,8 @@ fn wall_runup_matches_su_mirie_for_h_over_d_0_1_to_0_5() {
                 "tank.height_m=0.5",
                 "fluid.0.width_m=1.15",
                 &format!("run.end_time_s={t_end}"),
-                "probes=[{name=\"runup\",kind=\"runup\"}]",
+                // Su & Mirie's R is the crest's height at the wall: the highest water, not a gauge's shoreline.
+                "probes=[{name=\"runup\",kind=\"runup\",shoreline=\"highest_particle\"}]",
             ],
         );
         let (r, _) = cases::max_runup(&scene, 0.005).unwrap_or_else(|e| panic!("{e}"));

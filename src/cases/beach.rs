@@ -3,7 +3,7 @@
 
 use super::measure::{paddle_rest_x_m, reference, CaseError, G};
 use crate::scene::Scene;
-use crate::sph::ProbeKind;
+use crate::sph::{ProbeKind, Shoreline};
 use std::path::Path;
 
 /// Non-breaking beach run-up and profiles against Synolakis (1987).
@@ -57,7 +57,10 @@ pub fn beach(scene: &Scene, reference_dir: Option<&Path>) -> Result<Beach, CaseE
         let t_target = t_lab0 + tau as f64 / (G / d).sqrt();
         let t = (step as f64 * dt_out).min(t_target);
         flume.advance_to(t)?;
-        rmax = rmax.max(flume.measure(&ProbeKind::Runup));
+        // The rule the figures of its test (tests/validation.rs) were measured with; not remeasured since.
+        rmax = rmax.max(flume.measure(&ProbeKind::Runup {
+            shoreline: Shoreline::HighestParticle,
+        }));
         if t < t_target {
             step += 1;
             continue;

@@ -4,7 +4,7 @@
 
 use crate::sph::{
     Activity, BoundaryMethod, DensityDiffusion, FreeSurfaceRule, Integrator, KernelKind,
-    PaddleMotion, PairFormulation, ParticleShifting, TimeStepControl, WallId,
+    PaddleMotion, PairFormulation, ParticleShifting, TimeStepControl, WallId, WallShear,
 };
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -226,6 +226,10 @@ pub struct BeachSpec {
     /// Slope angle (degrees above horizontal).
     #[serde(default)]
     pub angle_deg: Option<f64>,
+    /// What the beach does to water sliding along it (see `sphflume::sph::WallShear`): `at_rest` (default), its
+    /// particles at rest in every pair term; `no_slip_adami2012`; `free_slip`.
+    #[serde(default)]
+    pub wall_shear: WallShear,
 }
 
 /// A sponge layer: fluid velocities beyond `x_start_m` are damped by `exp(−σ_max ξ² dt)` each step, with
@@ -327,9 +331,27 @@ pub enum ProbeSpec {
         #[serde(default)]
         sample_interval_s: Option<f64>,
     },
-    /// Run-up (m): height above the still level of the highest fluid within 2h of the beach, or of the right
-    /// wall when there is no beach.
-    Runup { name: String },
+    /// Run-up (m): height above the still level of the shoreline on the beach, or on the right wall when there
+    /// is no beach.
+    Runup {
+        name: String,
+        /// `min_depth` (default): where the water, measured normal to the beach, is `min_depth_m` deep, as a
+        /// run-up wire gauge reads it; `highest_particle`: the highest fluid particle within 2h, plus dx/2.
+        #[serde(default)]
+        shoreline: Option<ShorelineKind>,
+        /// The depth (m, ≥ 0) that makes a shoreline under `min_depth`. Default 0.01: a run-up wire about a
+        /// centimetre above the slope, and two particle spacings at the breaking beach's dx = 0.005 m.
+        #[serde(default)]
+        min_depth_m: Option<f64>,
+    },
+}
+
+/// See `shoreline` of a `runup` probe, and `sphflume::sph::Shoreline`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum ShorelineKind {
+    MinDepth,
+    HighestParticle,
 }
 
 /// See `estimator` of a `pressure` probe.
@@ -363,7 +385,7 @@ impl ProbeSpec {
             | ProbeSpec::WallForce { name, .. }
             | ProbeSpec::SurfaceElevation { name, .. }
             | ProbeSpec::PaddleForce { name, .. }
-            | ProbeSpec::Runup { name } => name,
+            | ProbeSpec::Runup { name, .. } => name,
         }
     }
 }

@@ -8,6 +8,10 @@ use std::path::{Path, PathBuf};
 /// Every `examples/scenes/*.toml`, by file name (a test checks the list is complete).
 pub const SHIPPED: &[(&str, &str)] = &[
     (
+        "beach_runup_breaking_long.toml",
+        include_str!("../../examples/scenes/beach_runup_breaking_long.toml"),
+    ),
+    (
         "beach_runup_nonbreaking.toml",
         include_str!("../../examples/scenes/beach_runup_nonbreaking.toml"),
     ),

@@ -118,6 +118,11 @@ fn bad_scenes_are_rejected_naming_file_field_and_reason() {
         (m.clone(), vec!["run.end_time_s=5", "fluid.0.x_m=0.1", "paddle={x_rest_m=0.1,motion={method=\"regular_biesel\",wave_height_m=0.19,period_s=1.0}}"], "paddle.x_rest_m"),
         (m.clone(), vec!["fluid.0.x_m=0.1", "paddle={x_rest_m=0.1,motion={method=\"time_series\",file=\"missing.csv\"}}"], "paddle.motion.file"),
         (m.clone(), vec!["fluid.0.x_m=0.1", "paddle={x_rest_m=0.1,motion={method=\"spectrum\",spectrum={shape=\"jonswap\",gamma=50},significant_height_m=0.01,peak_period_s=1}}"], "paddle.motion.spectrum.gamma"),
+        (m.clone() + "[[probes]]\nname = \"r\"\nkind = \"runup\"\nmin_depth_m = -0.01\n", vec![], "probes[0].min_depth_m"),
+        (m.clone() + "[[probes]]\nname = \"r\"\nkind = \"runup\"\nmin_depth_m = nan\n", vec![], "probes[0].min_depth_m"),
+        (m.clone() + "[[probes]]\nname = \"r\"\nkind = \"runup\"\nmin_depth_m = inf\n", vec![], "probes[0].min_depth_m"),
+        (m.clone() + "[[probes]]\nname = \"r\"\nkind = \"runup\"\nshoreline = \"highest_particle\"\nmin_depth_m = 0.01\n", vec![], "probes[0].min_depth_m"),
+        (m.clone() + "[beach]\nx_toe_m = 0.2\none_in = 3\nwall_shear = \"sticky\"\n", vec![], "sticky"),
     ];
     for (text, sets, field) in cases {
         let e = err(&text, &sets);
@@ -210,4 +215,37 @@ fn overrides_reach_nested_fields_and_array_elements() {
     ));
     // Defaults resolved: c0 = 10 √(2 g H).
     assert!((s.params.c0_m_s - 10.0 * (2.0f64 * 9.81 * 0.2).sqrt()).abs() < 1e-12);
+}
+
+/// A `runup` probe reads the shoreline a run-up wire sees unless told otherwise; a beach is at rest unless told.
+#[test]
+fn a_runup_probe_defaults_to_a_min_depth_shoreline_and_a_beach_to_at_rest() {
+    use crate::sph::{ProbeKind, Shoreline, WallShear};
+    let text = minimal()
+        + "[beach]\nx_toe_m = 0.2\none_in = 3\n[[probes]]\nname = \"r\"\nkind = \"runup\"\n\
+           [[probes]]\nname = \"s\"\nkind = \"runup\"\nmin_depth_m = 0.002\n\
+           [[probes]]\nname = \"u\"\nkind = \"runup\"\nshoreline = \"highest_particle\"\n";
+    let s = Scene::from_text(Path::new("r.toml"), &text, &[]).unwrap_or_else(|e| panic!("{e}"));
+    let kinds: Vec<&ProbeKind> = s.probes.iter().map(|p| &p.kind).collect();
+    assert_eq!(
+        kinds,
+        [
+            &ProbeKind::Runup {
+                shoreline: Shoreline::MinDepth { min_depth_m: 0.01 }
+            },
+            &ProbeKind::Runup {
+                shoreline: Shoreline::MinDepth { min_depth_m: 0.002 }
+            },
+            &ProbeKind::Runup {
+                shoreline: Shoreline::HighestParticle
+            },
+        ]
+    );
+    assert_eq!(s.geometry.tank.beach.unwrap().wall_shear, WallShear::AtRest);
+    let sets = ["beach.wall_shear=\"no_slip_adami2012\"".to_string()];
+    let s = Scene::from_text(Path::new("r.toml"), &text, &sets).unwrap();
+    assert_eq!(
+        s.geometry.tank.beach.unwrap().wall_shear,
+        WallShear::NoSlipAdami2012
+    );
 }

@@ -153,6 +153,33 @@ pub enum WallPressure {
     Adami2012,
 }
 
+/// What a wall does to water sliding along it: the velocity its boundary particles carry into the pair terms
+/// (Monaghan's artificial viscosity α, the laminar viscosity ν, and continuity). Set for the beach.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema, Default,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum WallShear {
+    /// The wall's particles carry the wall's own velocity (at rest), as every wall here does and as
+    /// DualSPHysics's boundary particles do (Crespo et al. 2007): the viscous terms see the fluid's whole velocity
+    /// against the particles within 2h, so the wall brakes water sliding along it by α h c0 (approaching pairs
+    /// only) and ν, a partial slip set by the viscosity, not by a stated law. The scenes' choice until
+    /// 2026-12-24, kept as the default.
+    #[default]
+    AtRest,
+    /// No-slip after Adami, Hu & Adams (2012, J. Comput. Phys. 231:7057, eq. 22–23): each wall particle carries
+    /// `2 u_w − v̂_w`, v̂_w the Shepard-interpolated fluid velocity at it, so the velocity interpolates to the
+    /// wall's at the surface. Here only the tangential part is mirrored (the normal part stays the wall's, 0),
+    /// and the fluid's pair terms all see it, the fluid's continuity too (Adami et al. use the wall's own
+    /// velocity there; a tangential velocity on a plane wall changes it only where the wall velocity varies
+    /// along the wall, at the shoreline); the wall particles' own density rate keeps the wall's velocity.
+    NoSlipAdami2012,
+    /// Free slip: each wall particle carries the interpolated fluid's tangential velocity (normal part 0), so the
+    /// pairs see no tangential jump and the wall does not brake water sliding along it (as Adami et al. 2012 get
+    /// by leaving the wall out of the viscous term).
+    FreeSlip,
+}
+
 fn default_layers() -> u32 {
     3
 }

@@ -12,6 +12,7 @@ pub mod params;
 pub mod particles;
 pub mod probes;
 pub mod rng;
+pub mod runup;
 pub mod sensors;
 pub mod sponge;
 
@@ -25,3 +26,4 @@ pub use paddle::{
 pub use params::{FluidBlock, Geometry, PaddleGeom, Params, Tank, WallId};
 pub use particles::{ParticleKind, Particles};
 pub use probes::{Observation, PressureEstimator, Probe, ProbeGroup, ProbeKind, Sampling, Unit};
+pub use runup::Shoreline;

@@ -73,6 +73,8 @@ pub struct Tank {
 pub struct Beach {
     pub x_toe_m: f64,
     pub tan_beta: f64,
+    /// What the beach does to water sliding along it.
+    pub wall_shear: WallShear,
 }
 
 impl Beach {

@@ -3,6 +3,7 @@
 
 use super::flume::Flume;
 use super::params::WallId;
+use super::runup::{shoreline_height, RunupLine, Shoreline};
 use serde::Serialize;
 
 /// What a probe measures.
@@ -40,9 +41,9 @@ pub enum ProbeKind {
     /// Force of the fluid on the paddle (N per metre of width), positive pushing it back: the wall force of its
     /// particles.
     PaddleForce,
-    /// Run-up (m): the height above the still level of the highest fluid particle within 2h of the beach (or of
-    /// the right wall without a beach), plus dx/2 so that it is the water's edge; −d (the bed) when none is there.
-    Runup,
+    /// Run-up (m): the height above the still level of the shoreline on the beach (or on the right wall without
+    /// a beach), found by `shoreline` (see [`Shoreline`]); −d (the bed) when no water is there.
+    Runup { shoreline: Shoreline },
 }
 
 /// How a probe turns the flow into one number at a reporting time t. A laboratory sensor reports what it
@@ -155,7 +156,7 @@ impl ProbeKind {
             ProbeKind::WallForce { .. } => ("wall_force", NewtonPerMetre, Loads),
             ProbeKind::SurfaceElevation { .. } => ("surface_elevation", Metre, Water),
             ProbeKind::PaddleForce => ("paddle_force", NewtonPerMetre, Loads),
-            ProbeKind::Runup => ("runup", Metre, Water),
+            ProbeKind::Runup { .. } => ("runup", Metre, Water),
         }
     }
 
@@ -166,7 +167,9 @@ impl ProbeKind {
             ProbeKind::Pressure { x_m, y_m, .. } => (Some(x_m), Some(y_m)),
             ProbeKind::SurgeFront => (None, Some(0.0)),
             ProbeKind::ColumnHeight => (Some(0.0), None),
-            ProbeKind::WallForce { .. } | ProbeKind::PaddleForce | ProbeKind::Runup => (None, None),
+            ProbeKind::WallForce { .. } | ProbeKind::PaddleForce | ProbeKind::Runup { .. } => {
+                (None, None)
+            }
             ProbeKind::SurfaceElevation { x_m } => (Some(x_m), None),
         }
     }
@@ -180,7 +183,7 @@ impl ProbeKind {
             | ProbeKind::ColumnHeight
             | ProbeKind::Pressure { .. }
             | ProbeKind::SurfaceElevation { .. }
-            | ProbeKind::Runup => None,
+            | ProbeKind::Runup { .. } => None,
         }
     }
 
@@ -201,9 +204,14 @@ impl ProbeKind {
                 "Force of the fluid on the paddle per metre of width, positive pushing it back"
                     .into()
             }
-            ProbeKind::Runup => {
-                "Run-up: highest water on the beach or far wall above the still level".into()
-            }
+            ProbeKind::Runup { shoreline } => match shoreline {
+                Shoreline::MinDepth { min_depth_m } => format!(
+                    "Run-up: the shoreline on the beach or far wall, where the water is {min_depth_m} m deep, above the still level"
+                ),
+                Shoreline::HighestParticle => {
+                    "Run-up: highest water on the beach or far wall above the still level".into()
+                }
+            },
             ProbeKind::SurgeFront => "Surge front from the back wall".into(),
             ProbeKind::ColumnHeight => "Fluid column height at the back wall".into(),
         }
@@ -316,18 +324,17 @@ impl Flume {
             }
             ProbeKind::WallForce { wall } => self.wall_force(wall),
             ProbeKind::PaddleForce => self.wall_force(WallId::Paddle),
-            ProbeKind::Runup => {
+            ProbeKind::Runup { shoreline } => {
                 let tank = &self.geometry().tank;
-                let near = |i: usize| match &tank.beach {
-                    Some(b) => ps.x[i] >= b.x_toe_m && b.height_above(ps.x[i], ps.y[i]) < band,
-                    None => ps.x[i] > tank.length_m - band,
+                let line = match &tank.beach {
+                    Some(b) => RunupLine::beach(b.x_toe_m, b.tan_beta),
+                    None => RunupLine::right_wall(tank.length_m),
                 };
-                // With no wet point in reach (a dry beach), the run-up reads the bed at the toe: −d.
-                let top = (ps.n_boundary..ps.len())
-                    .filter(|&i| near(i))
-                    .map(|i| ps.y[i] + 0.5 * dx)
-                    .fold(0.0, f64::max);
-                top - self.geometry().still_level_m()
+                let m = self.params().particle_mass();
+                let points = fluid.map(|i| (ps.x[i], ps.y[i], m / ps.rho[i]));
+                // With no water on the line (a dry beach), the run-up reads the bed at the toe: −d.
+                shoreline_height(shoreline, &line, points, dx, h).unwrap_or(0.0)
+                    - self.geometry().still_level_m()
             }
             ProbeKind::SurfaceElevation { x_m } => {
                 self.surface_at(x_m) - self.geometry().still_level_m()

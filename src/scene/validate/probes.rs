@@ -3,8 +3,8 @@
 
 use super::field::FieldCheck;
 use crate::scene::error::SceneError;
-use crate::scene::schema::{PressureEstimatorKind, ProbeSpec, SamplingKind};
-use crate::sph::{PressureEstimator, Probe, ProbeKind, Sampling, Tank, WallId};
+use crate::scene::schema::{PressureEstimatorKind, ProbeSpec, SamplingKind, ShorelineKind};
+use crate::sph::{PressureEstimator, Probe, ProbeKind, Sampling, Shoreline, Tank, WallId};
 
 /// The probes, in the order written, against the finished tank (its paddle, beach and right wall); a load
 /// probe's sampling interval defaults to the run's output interval `interval_s`.
@@ -113,14 +113,31 @@ pub(super) fn probes(
                 }
                 ProbeKind::SurfaceElevation { x_m }
             }
-            ProbeSpec::Runup { .. } => {
+            ProbeSpec::Runup {
+                shoreline,
+                min_depth_m,
+                ..
+            } => {
                 if tank.beach.is_none() && !tank.right_wall {
                     return Err(chk.bad(
                         &format!("probes[{i}].kind"),
                         "runup needs a beach or a right wall".into(),
                     ));
                 }
-                ProbeKind::Runup
+                let field = format!("probes[{i}].min_depth_m");
+                chk.non_negative(&field, min_depth_m)?;
+                let shoreline = match shoreline.unwrap_or(ShorelineKind::MinDepth) {
+                    ShorelineKind::MinDepth => Shoreline::MinDepth {
+                        min_depth_m: min_depth_m.unwrap_or(Shoreline::DEFAULT_MIN_DEPTH_M),
+                    },
+                    ShorelineKind::HighestParticle if min_depth_m.is_some() => {
+                        return Err(
+                            chk.bad(&field, "is only for `shoreline = \"min_depth\"`".into())
+                        )
+                    }
+                    ShorelineKind::HighestParticle => Shoreline::HighestParticle,
+                };
+                ProbeKind::Runup { shoreline }
             }
             ProbeSpec::PaddleForce { .. } => {
                 if tank.paddle.is_none() {

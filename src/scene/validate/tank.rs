@@ -135,6 +135,7 @@ pub(super) fn beach(chk: FieldCheck, b: &BeachSpec, tank: &Tank) -> Result<Beach
     Ok(Beach {
         x_toe_m: b.x_toe_m,
         tan_beta: tan,
+        wall_shear: b.wall_shear,
     })
 }
 

@@ -89,6 +89,7 @@ impl Flume {
         } else {
             self.adami_wall_pressure();
         }
+        self.beach_wall_velocity();
     }
 
     /// Walls whose density evolves by continuity: each mirror particle takes its parent's pressure and density.
@@ -165,11 +166,15 @@ impl Flume {
     }
 
     /// Particle i as the pair loop sees it: [`packed`], with its wall's normal in the density-gradient slot of a
-    /// boundary particle when the pairs are Riemann pairs (which read it there).
+    /// boundary particle when the pairs are Riemann pairs (which read it there), and a beach particle's velocity
+    /// by the beach's wall-shear model.
     pub(crate) fn pair_state(&self, i: usize) -> PairState {
         let mut s = packed(&self.ps, i);
         if self.model.riemann() && i < self.ps.n_boundary {
             s.grad_rho = self.wall_normal(i).map(|c| c as f32);
+        }
+        if let Some([vx, vy]) = self.wall_shear_velocity(i) {
+            (s.vx, s.vy) = (vx, vy);
         }
         s
     }

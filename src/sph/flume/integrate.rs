@@ -12,6 +12,7 @@ impl Flume {
     pub(super) fn rates(&mut self) -> RateStats {
         pack(&self.ps, &mut self.packed);
         self.pack_wall_normals();
+        self.pack_wall_shear();
         if self.model.needs_density_gradients() {
             self.model.density_gradients(
                 &self.ps,

@@ -24,6 +24,7 @@ mod shifting;
 mod splash;
 mod state;
 mod step;
+mod wall_shear;
 pub use splash::DEFAULT_MAX_LOST_FRACTION;
 pub use state::{fnv1a, StateError};
 
@@ -114,6 +115,8 @@ pub struct Flume {
     /// Horizontal acceleration of each boundary particle (m/s²) at the last [`Flume::move_paddle`]: non-zero on
     /// the paddle only, where Adami walls need it (their eq. 27 extrapolates with g − a_w).
     wall_ax: Vec<f64>,
+    /// The beach's particles' extrapolated fluid velocity (scratch of [`Flume::beach_wall_velocity`]).
+    wall_v: Vec<[f64; 2]>,
     /// External commands, when they drive the paddle instead of `drive`.
     commands: Option<CommandDrive>,
     /// The sampling probes' integrals, when the scene has such probes.
@@ -176,6 +179,7 @@ impl Flume {
             paddle_scale: Vec::new(),
             paddle_speed: 0.0,
             wall_ax: vec![0.0; ps.n_boundary],
+            wall_v: Vec::new(),
             commands: None,
             sensors: None,
             params,

@@ -148,7 +148,12 @@ impl PairModel {
             .enumerate()
             .with_min_len(256)
             .for_each(|(a, d)| {
-                let sa = &st[a];
+                // The wall particle's own velocity, not the one it shows the fluid (a beach's wall shear).
+                let sa = &PairState {
+                    vx: ps.vx[a],
+                    vy: ps.vy[a],
+                    ..st[a]
+                };
                 if sa.x > x_held {
                     *d = 0.0;
                     return;

@@ -13,6 +13,7 @@ mod sensors;
 mod splash;
 mod state;
 mod step;
+mod wall_shear;
 
 /// A 1 m × 0.3 m tank at dx = 0.01 m with water `depth` deep from `x0` to the end, plus `extra` TOML.
 pub(super) fn tank_scene(x0: f64, depth: f64, extra: &str) -> Scene {

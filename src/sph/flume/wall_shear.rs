@@ -1,0 +1,87 @@
+//! The beach's wall-shear model ([`WallShear`]): the velocity its boundary particles carry into the pair terms,
+//! set with the pressure before every force pass.
+
+use super::Flume;
+use crate::sph::methods::WallShear;
+use crate::sph::params::WallId;
+use rayon::prelude::*;
+
+impl Flume {
+    /// Under [`WallShear::NoSlipAdami2012`] or [`WallShear::FreeSlip`], each beach particle's velocity from the
+    /// fluid's: v̂_w = Σ_f v_f W_wf / Σ_f W_wf over its fluid neighbours (Adami et al. 2012, eq. 22), of which
+    /// the tangential part t (t·v̂_w) is mirrored (no-slip: −t (t·v̂_w), so the tangential velocity interpolates
+    /// to 0 at the surface halfway between) or copied (free-slip: the pairs see no tangential jump). The normal
+    /// part stays the wall's, 0, so the wall's normal velocity (and the fluid kept out by it) is unchanged. A
+    /// mirror particle takes its parent's. The fluid's pair terms read it ([`Flume::pack_wall_shear`]); the
+    /// wall particles' own density rate keeps the wall's velocity, as Adami et al.'s continuity does (with the
+    /// mirrored one there, the wall line at the shoreline, whose fluid is on one side, compressed past 1.2 ρ0
+    /// in a small run-up test). Nothing under [`WallShear::AtRest`].
+    pub(super) fn beach_wall_velocity(&mut self) {
+        let Some(beach) = self.geometry.tank.beach else {
+            return;
+        };
+        let sign = match beach.wall_shear {
+            WallShear::AtRest => return,
+            WallShear::NoSlipAdami2012 => -1.0,
+            WallShear::FreeSlip => 1.0,
+        };
+        let c = 1.0 / (1.0 + beach.tan_beta * beach.tan_beta).sqrt();
+        let t = [c, beach.tan_beta * c];
+        let ps = &self.ps;
+        let (ne, nb) = (ps.n_evolving, ps.n_boundary);
+        let kernel = *self.model.kernel();
+        let nl = &self.nl;
+        let (x, y, vx, vy, wall) = (&ps.x, &ps.y, &ps.vx, &ps.vy, &ps.boundary_wall);
+        let mut wall_v = std::mem::take(&mut self.wall_v);
+        wall_v.resize(nb, [0.0; 2]);
+        wall_v[..ne]
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(w, out)| {
+                *out = [0.0; 2];
+                if wall[w] != WallId::Beach {
+                    return;
+                }
+                let (mut num, mut den) = ([0.0; 2], 0.0);
+                for &f in nl.row(w) {
+                    let f = f as usize;
+                    if f < nb {
+                        continue;
+                    }
+                    let (dx, dy) = (x[w] - x[f], y[w] - y[f]);
+                    let wgt = kernel.w((dx * dx + dy * dy).sqrt());
+                    num[0] += wgt * vx[f];
+                    num[1] += wgt * vy[f];
+                    den += wgt;
+                }
+                if den > 0.0 {
+                    let along = sign * (num[0] * t[0] + num[1] * t[1]) / den;
+                    *out = [along * t[0], along * t[1]];
+                }
+            });
+        for i in ne..nb {
+            wall_v[i] = if wall[i] == WallId::Beach {
+                wall_v[ps.mirror_parent[i] as usize]
+            } else {
+                [0.0; 2]
+            };
+        }
+        self.wall_v = wall_v;
+    }
+
+    /// The velocity boundary particle `i` carries into the fluid's pair terms, where the beach's model gives it
+    /// one; the particle's own velocity (at rest) stays in the particles, for its own density rate and snapshots.
+    pub(super) fn wall_shear_velocity(&self, i: usize) -> Option<[f64; 2]> {
+        (i < self.wall_v.len() && self.ps.boundary_wall[i] == WallId::Beach).then(|| self.wall_v[i])
+    }
+
+    /// Put the beach particles' [`Flume::wall_shear_velocity`] into the packed state the fluid's rows read.
+    pub(super) fn pack_wall_shear(&mut self) {
+        for i in 0..self.wall_v.len() {
+            if self.ps.boundary_wall[i] == WallId::Beach {
+                [self.packed[i].vx, self.packed[i].vy] = self.wall_v[i];
+            }
+        }
+    }
+}
