@@ -173,6 +173,9 @@ pub enum WallShear {
     /// and the fluid's pair terms all see it, the fluid's continuity too (Adami et al. use the wall's own
     /// velocity there; a tangential velocity on a plane wall changes it only where the wall velocity varies
     /// along the wall, at the shoreline); the wall particles' own density rate keeps the wall's velocity.
+    /// Not trusted yet: on the breaking beach at dx = 0.01 m it raises the run-up above free slip's (R/d 0.664
+    /// against 0.552; at rest 0.476, docs/runup.md), which a braking wall cannot do; the mirrored velocity in
+    /// the fluid's continuity is the likely cause.
     NoSlipAdami2012,
     /// Free slip: each wall particle carries the interpolated fluid's tangential velocity (normal part 0), so the
     /// pairs see no tangential jump and the wall does not brake water sliding along it (as Adami et al. 2012 get
