@@ -8,11 +8,13 @@ use std::path::PathBuf;
 
 /// At dx = 0.01 m (a quarter of the particles of the scene's 0.005 m): the run-up peaks inside the run, below the
 /// top of the beach (so it is the beach's run-up, not water on the far wall), and the min-depth shoreline is
-/// below the highest particle (a sheet thinner than 0.01 m does not count). Measured 2026-12-24 with
-/// `sphflume run` at these settings: R/d 0.476 (min depth) and 0.524 (highest particle) at 7.9 s and 8.0 s.
+/// below the highest particle (a sheet thinner than 0.01 m does not count). Measured 2026-12-24: R/d 0.487
+/// (min depth) and 0.533 (highest particle), both at 7.80 s, beside the beach's top at 1.039 (313 s on 2
+/// threads beside another run). `sphflume run` at the same dx, which lands on every 0.01 s instead of 0.02 s and
+/// so takes other steps, gives 0.476 and 0.524 (docs/runup.md).
 /// Run: `cargo test --test beach_runup -- --ignored --nocapture`.
 #[test]
-#[ignore = "a whole 10 s run of the breaking beach at dx = 0.01 m: 357 s on 1 thread beside other jobs"]
+#[ignore = "a whole 10 s run of the breaking beach at dx = 0.01 m: 313 s on 2 threads beside another run"]
 fn breaking_beach_runup_peaks_on_the_long_beach_and_a_thin_sheet_does_not_count() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("examples/scenes/beach_runup_breaking_long.toml");
