@@ -4,12 +4,35 @@
 
 use super::Flume;
 use crate::sph::eos::tait_pressure;
+use crate::sph::kernel::Kernel;
+use crate::sph::nnps::NeighbourList;
 use crate::sph::paddle::{PaddleDrive, PaddleState};
 use crate::sph::pair::{packed, PairState};
 use crate::sph::params::WallId;
 use crate::sph::particles::ParticleKind;
 use rayon::prelude::*;
 use std::f64::consts::FRAC_1_SQRT_2;
+
+/// Wall particle `w`'s fluid neighbours f (the row's entries from `nb` on) with r_w − r_f and the weight W_wf:
+/// the terms of the Shepard sums by which Adami et al. (2012) give a wall particle the fluid's pressure (eq. 27)
+/// and velocity (eq. 22).
+pub(super) fn fluid_weights<'a>(
+    nl: &'a NeighbourList,
+    nb: usize,
+    x: &'a [f64],
+    y: &'a [f64],
+    kernel: &'a Kernel,
+    w: usize,
+) -> impl Iterator<Item = (usize, f64, f64, f64)> + 'a {
+    nl.row(w)
+        .iter()
+        .map(|&f| f as usize)
+        .filter(move |&f| f >= nb)
+        .map(move |f| {
+            let (dx, dy) = (x[w] - x[f], y[w] - y[f]);
+            (f, dx, dy, kernel.w((dx * dx + dy * dy).sqrt()))
+        })
+}
 
 impl Flume {
     /// Note the paddle's particles, their rest abscissae and how far each moves per metre of X.
@@ -122,13 +145,7 @@ impl Flume {
             .with_min_len(256)
             .for_each(|(w, pw)| {
                 let (mut num, mut den) = (0.0, 0.0);
-                for &f in nl.row(w) {
-                    let f = f as usize;
-                    if f < nb {
-                        continue;
-                    }
-                    let (dx, dy) = (x[w] - x[f], y[w] - y[f]);
-                    let wgt = kernel.w((dx * dx + dy * dy).sqrt());
+                for (f, dx, dy, wgt) in fluid_weights(nl, nb, x, y, &kernel, w) {
                     num += wgt * (p_f[f] + rho_f[f] * ((gx - wall_ax[w]) * dx + gy * dy));
                     den += wgt;
                 }

@@ -1,6 +1,7 @@
 //! The beach's wall-shear model ([`WallShear`]): the velocity its boundary particles carry into the pair terms,
 //! set with the pressure before every force pass.
 
+use super::boundary::fluid_weights;
 use super::Flume;
 use crate::sph::methods::WallShear;
 use crate::sph::params::WallId;
@@ -44,13 +45,7 @@ impl Flume {
                     return;
                 }
                 let (mut num, mut den) = ([0.0; 2], 0.0);
-                for &f in nl.row(w) {
-                    let f = f as usize;
-                    if f < nb {
-                        continue;
-                    }
-                    let (dx, dy) = (x[w] - x[f], y[w] - y[f]);
-                    let wgt = kernel.w((dx * dx + dy * dy).sqrt());
+                for (f, _, _, wgt) in fluid_weights(nl, nb, x, y, &kernel, w) {
                     num[0] += wgt * vx[f];
                     num[1] += wgt * vy[f];
                     den += wgt;
