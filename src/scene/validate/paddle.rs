@@ -100,7 +100,8 @@ pub(super) fn paddle(
                 hi = hi.max(x);
             }
             resolved_motion = Some(motion.clone());
-            (-lo, hi)
+            // 0 − lo, not −lo: a motion that never goes back gives +0, which prints as 0.0000, not -0.0000.
+            (0.0 - lo, hi)
         }
     };
     if x_rest - back < behind {
