@@ -154,7 +154,8 @@ pub enum WallPressure {
 }
 
 /// What a wall does to water sliding along it: the velocity its boundary particles carry into the pair terms
-/// (Monaghan's artificial viscosity α, the laminar viscosity ν, and continuity). Set for the beach.
+/// (Monaghan's artificial viscosity α and the laminar viscosity ν; continuity keeps the wall's own). Set for the
+/// beach.
 #[derive(
     Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema, Default,
 )]
@@ -170,12 +171,9 @@ pub enum WallShear {
     /// No-slip after Adami, Hu & Adams (2012, J. Comput. Phys. 231:7057, eq. 22–23): each wall particle carries
     /// `2 u_w − v̂_w`, v̂_w the Shepard-interpolated fluid velocity at it, so the velocity interpolates to the
     /// wall's at the surface. Here only the tangential part is mirrored (the normal part stays the wall's, 0),
-    /// and the fluid's pair terms all see it, the fluid's continuity too (Adami et al. use the wall's own
-    /// velocity there; a tangential velocity on a plane wall changes it only where the wall velocity varies
-    /// along the wall, at the shoreline); the wall particles' own density rate keeps the wall's velocity.
-    /// Not trusted yet: on the breaking beach at dx = 0.01 m it raises the run-up above free slip's (R/d 0.664
-    /// against 0.552; at rest 0.476, docs/runup.md), which a braking wall cannot do; the mirrored velocity in
-    /// the fluid's continuity is the likely cause.
+    /// and only the viscous terms see it: the fluid's continuity and the wall particles' own density rate keep
+    /// the wall's velocity, as in Adami et al. On the breaking beach at dx = 0.01 m it runs water up less than
+    /// free slip (R/d 0.530 against 0.565) but more than at rest (0.476; docs/runup.md), which is not explained.
     NoSlipAdami2012,
     /// Free slip: each wall particle carries the interpolated fluid's tangential velocity (normal part 0), so the
     /// pairs see no tangential jump and the wall does not brake water sliding along it (as Adami et al. 2012 get

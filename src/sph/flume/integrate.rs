@@ -22,8 +22,11 @@ impl Flume {
             );
         }
         let x_held = self.x_held();
-        self.model
-            .rates(&self.ps, &self.packed, &self.nl, x_held, &mut self.rates)
+        let stats = self
+            .model
+            .rates(&self.ps, &self.packed, &self.nl, x_held, &mut self.rates);
+        self.wall_shear_continuity(x_held);
+        stats
     }
 
     /// Beyond this abscissa (m) particles are held at rest this step: the wave front of

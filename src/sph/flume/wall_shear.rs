@@ -1,9 +1,10 @@
 //! The beach's wall-shear model ([`WallShear`]): the velocity its boundary particles carry into the pair terms,
-//! set with the pressure before every force pass.
+//! set with the pressure before every force pass, and the fluid's continuity given back the wall's own velocity.
 
 use super::boundary::fluid_weights;
 use super::Flume;
 use crate::sph::methods::WallShear;
+use crate::sph::pair::PairState;
 use crate::sph::params::WallId;
 use rayon::prelude::*;
 
@@ -13,7 +14,8 @@ impl Flume {
     /// the tangential part t (t·v̂_w) is mirrored (no-slip: −t (t·v̂_w), so the tangential velocity interpolates
     /// to 0 at the surface halfway between) or copied (free-slip: the pairs see no tangential jump). The normal
     /// part stays the wall's, 0, so the wall's normal velocity (and the fluid kept out by it) is unchanged. A
-    /// mirror particle takes its parent's. The fluid's pair terms read it ([`Flume::pack_wall_shear`]); the
+    /// mirror particle takes its parent's. The fluid's pair terms read it ([`Flume::pack_wall_shear`]), and
+    /// the fluid's continuity is then given back the wall's own velocity ([`Flume::wall_shear_continuity`]); the
     /// wall particles' own density rate keeps the wall's velocity, as Adami et al.'s continuity does (with the
     /// mirrored one there, the wall line at the shoreline, whose fluid is on one side, compressed past 1.2 ρ0
     /// in a small run-up test). Nothing under [`WallShear::AtRest`].
@@ -69,6 +71,53 @@ impl Flume {
     /// one; the particle's own velocity (at rest) stays in the particles, for its own density rate and snapshots.
     pub(super) fn wall_shear_velocity(&self, i: usize) -> Option<[f64; 2]> {
         (i < self.wall_v.len() && self.ps.boundary_wall[i] == WallId::Beach).then(|| self.wall_v[i])
+    }
+
+    /// The fluid's density rates with each beach particle's own velocity in place of the one it shows the
+    /// pair terms: Adami et al. (2012) give the wall's extrapolated velocity to the viscous terms only, and
+    /// the wall's own to continuity. With the shown one there, the kinematic term (v_f − v_w)·∇W does not
+    /// cancel at the shoreline, where the beach particles under the water show it a velocity and those ahead
+    /// of it none, and it fed the tongue: a no-slip beach ran water higher than a free-slip one at dx = 0.01 m
+    /// (docs/runup.md). Each fluid particle adds, over its beach neighbours in row order, the density rate of
+    /// the pair at rest less that of the pair as the force pass saw it ([`PairModel::fluid_pair`], so the
+    /// correction is the pair formulation's own); per particle, so the result does not depend on threads.
+    /// Particles beyond `x_held` keep their zero rates. Nothing under [`WallShear::AtRest`].
+    ///
+    /// [`PairModel::fluid_pair`]: crate::sph::pair::PairModel::fluid_pair
+    pub(super) fn wall_shear_continuity(&mut self, x_held: f64) {
+        let Some(beach) = self.geometry.tank.beach else {
+            return;
+        };
+        if beach.wall_shear == WallShear::AtRest || self.wall_v.is_empty() {
+            return;
+        }
+        let (ps, st, nl, model, wall_v) =
+            (&self.ps, &self.packed, &self.nl, &self.model, &self.wall_v);
+        let nb = ps.n_boundary;
+        self.rates.drho[nb..]
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(k, drho)| {
+                let f = nb + k;
+                let a = &st[f];
+                if a.x > x_held {
+                    return;
+                }
+                for &w in nl.row(f) {
+                    let w = w as usize;
+                    if w >= nb || ps.boundary_wall[w] != WallId::Beach || wall_v[w] == [0.0; 2] {
+                        continue;
+                    }
+                    let at_rest = PairState {
+                        vx: ps.vx[w],
+                        vy: ps.vy[w],
+                        ..st[w]
+                    };
+                    *drho += model.fluid_pair(a, &at_rest, w, nb).drho
+                        - model.fluid_pair(a, &st[w], w, nb).drho;
+                }
+            });
     }
 
     /// Put the beach particles' [`Flume::wall_shear_velocity`] into the packed state the fluid's rows read.

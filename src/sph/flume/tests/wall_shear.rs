@@ -99,3 +99,31 @@ fn a_no_slip_beach_is_the_same_on_one_and_two_threads() {
     let run = |threads| on_threads(threads, || run_up("no_slip_adami2012", ""));
     same_bits(&run(1), &run(2));
 }
+
+/// Under a no-slip beach the fluid's continuity sees the beach's own velocity (Adami et al. 2012): on one state,
+/// the fluid's density rates equal those with the beach shown at rest, to rounding, while its accelerations
+/// (the viscous terms) differ.
+#[test]
+fn a_no_slip_beach_leaves_the_fluid_continuity_at_the_wall_velocity() {
+    let mut f = run_up("no_slip_adami2012", "");
+    f.rates();
+    let (drho, ax) = (f.rates.drho.clone(), f.rates.ax.clone());
+    f.wall_v.fill([0.0; 2]);
+    f.rates();
+    let nb = f.ps.n_boundary;
+    let scale = drho[nb..].iter().fold(0.0f64, |m, d| m.max(d.abs()));
+    assert!(scale > 0.0);
+    for i in nb..f.ps.len() {
+        assert!(
+            (drho[i] - f.rates.drho[i]).abs() <= 1e-9 * scale,
+            "particle {i}: {} against {} at rest",
+            drho[i],
+            f.rates.drho[i]
+        );
+    }
+    let moved = (nb..f.ps.len()).filter(|&i| ax[i] != f.rates.ax[i]).count();
+    assert!(
+        moved > 10,
+        "{moved} accelerations changed by the wall's shear"
+    );
+}
