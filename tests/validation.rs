@@ -376,7 +376,12 @@ fn sponge_reflects_under_10_percent_of_the_regular_wave() {
     );
 }
 
-/// The regular wave's own targets at H/dx = 5. Measured (2026-12-18, the scene's Wendland C2 h = 2 dx, α = 0,
+/// The regular wave's own targets at H/dx = 5. Measured with the scene's leapfrog at CFL 0.4 (2026-12-25; 458 s
+/// on 1 thread beside a test run): celerity **+1.58 %** of linear (met), worst zero-crossing height −3.6 % (met),
+/// first harmonic 0.0951 … 0.0953 m, growing 0.60 % per wavelength (guard met), second harmonic −1 % of Stokes, Kr
+/// 0.5 %; with h = 1.5 dx as well: +1.70 %, −13.5 % and 3.38 % per wavelength (missed). The figures below are the
+/// symplectic scheme's at CFL 0.2, the scene before 2026-12-25.
+/// Measured (2026-12-18, the scene's Wendland C2 h = 2 dx, α = 0,
 /// particle shifting A = 4 and Adami walls; 547 s on 2 threads): celerity **+1.43 %** of linear (met, ±2 %).
 /// Stokes third order at the measured amplitude runs 2.0 % faster than linear, but the flume's return current,
 /// −0.0124 m/s below d − H (theory −0.0116 m/s), −0.0068 m/s weighted as the wave feels it (weaker under the
@@ -418,7 +423,8 @@ fn regular_waves_celerity_height_harmonics_and_decay() {
 }
 
 /// The decay guard at H/dx = 10 (dx = 0.01 m, 45,500 fluid particles), with the scene's methods (particle
-/// shifting A = 4, Adami walls). Measured 2026-12-18 (2 threads, 4,769 s, partly beside profiling on one core): the
+/// shifting A = 4, Adami walls). Measured 2026-12-18 with the symplectic scheme at CFL 0.2, before the scene took
+/// the leapfrog at CFL 0.4 (2 threads, 4,769 s, partly beside profiling on one core; not re-run since): the
 /// first harmonic 0.0927 / 0.0964 / 0.0953 / 0.0967 / 0.0940 m at 2.0 … 3.5 m, a fitted decay of **−1.02 %** per
 /// wavelength (it grows: met, < 2 %); zero-crossing −0.90 %. Beside it, not asserted here: celerity +0.41 % of
 /// linear (−1.03 % against Stokes third order relative to the weighted current −0.0089 m/s), zero-crossing heights
