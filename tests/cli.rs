@@ -115,8 +115,10 @@ fn same_scene_gives_bit_identical_series_on_one_and_two_threads_and_run_to_run()
 
 /// Runs shipped scene `name` with `sets` on 1 and on 2 threads; asserts that the series are bit-identical and
 /// that the paddle (the series' last column) moved the water, its force changing from the hydrostatic start.
-/// Returns the series.
+/// Returns the series. Each call's outputs go to folders of their own (two tests may run the same scene at once).
 fn paddle_series_on_one_and_two_threads(name: &str, sets: &[&str]) -> String {
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let scene = root()
         .join("examples/scenes")
         .join(name)
@@ -124,7 +126,7 @@ fn paddle_series_on_one_and_two_threads(name: &str, sets: &[&str]) -> String {
         .to_string();
     let mut series = vec![];
     for threads in ["1", "2"] {
-        let out = tmp(&format!("{name}{threads}"));
+        let out = tmp(&format!("{name}-{call}-{threads}"));
         let mut args = vec!["--threads", threads];
         for s in sets {
             args.extend(["--set", s]);
@@ -183,22 +185,34 @@ fn leapfrog_beach_run_is_bit_identical_on_one_and_two_threads() {
     assert_eq!(series.lines().count(), 32, "a header and 31 rows");
 }
 
-/// Particle shifting (the regular-wave scene's) is a gather over neighbour rows like the forces: 1 thread
-/// against 2, coarse, with the surface moving.
+/// Particle shifting folded into the leapfrog's force pass (the regular-wave scene's): 1 thread against 2,
+/// coarse, with the surface moving.
+#[test]
+fn folded_shift_regular_wave_run_is_bit_identical_on_one_and_two_threads() {
+    coarse_regular_wave_on_one_and_two_threads(&[]);
+}
+
+/// Particle shifting with the Taylor correction (a gather over neighbour rows of its own, like the forces): 1
+/// thread against 2, coarse, with the surface moving.
 #[test]
 fn shifted_regular_wave_run_is_bit_identical_on_one_and_two_threads() {
-    let series = paddle_series_on_one_and_two_threads(
-        "regular_zheng2012.toml",
-        &[
-            "sph.dx_m=0.04",
-            "paddle.x_rest_m=0.4",
-            "fluid.0.x_m=0.4",
-            "fluid.0.width_m=15.8",
-            "sph.particle_shifting={method=\"lind2012\",taylor_correction=true}",
-            "run.end_time_s=1.5",
-            "run.output_interval_s=0.05",
-        ],
-    );
+    coarse_regular_wave_on_one_and_two_threads(&[
+        "sph.particle_shifting={method=\"lind2012\",taylor_correction=true}",
+    ]);
+}
+
+/// The regular-wave scene at dx = 0.04 m for 1.5 s, with `extra` settings, bit-identical on 1 and 2 threads.
+fn coarse_regular_wave_on_one_and_two_threads(extra: &[&str]) {
+    let mut sets = vec![
+        "sph.dx_m=0.04",
+        "paddle.x_rest_m=0.4",
+        "fluid.0.x_m=0.4",
+        "fluid.0.width_m=15.8",
+        "run.end_time_s=1.5",
+        "run.output_interval_s=0.05",
+    ];
+    sets.extend(extra);
+    let series = paddle_series_on_one_and_two_threads("regular_zheng2012.toml", &sets);
     assert_eq!(series.lines().count(), 32, "a header and 31 rows");
 }
 

@@ -306,7 +306,10 @@ pub enum ParticleShifting {
     /// `Σ_b V_b (r_b − r_a) ⊗ ∇_a W_ab` has its smaller eigenvalue λ below 0.75 (Marrone et al. 2010) is a
     /// surface particle, shifted only along the surface (normal: its renormalised `−∇C`); a particle within 2h
     /// of one is shifted along that surface particle's surface; below λ = 0.2 (spray) none. At most 0.05 dx a
-    /// step.
+    /// step. Under the leapfrog (`integrator = "leapfrog"`) without the Taylor correction, ∇C and the matrix
+    /// come from the force pass at the step's start and the shift is applied after the drift, as DualSPHysics
+    /// does (Domínguez et al. 2022): one gather over the rows a step less; the symplectic scheme gathers them
+    /// after its corrector.
     Lind2012 {
         /// A in `A h |v| dt` (dimensionless; Skillen et al. use 1–6). Default 2. The regular-wave scene sets 4
         /// (measured: BENCHMARKS.md).

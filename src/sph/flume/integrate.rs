@@ -22,9 +22,18 @@ impl Flume {
             );
         }
         let x_held = self.x_held();
-        let stats = self
-            .model
-            .rates(&self.ps, &self.packed, &self.nl, x_held, &mut self.rates);
+        let folded = self.shift_folded();
+        let stats = self.model.rates(
+            &self.ps,
+            &self.packed,
+            &self.nl,
+            x_held,
+            &mut self.rates,
+            folded.then_some(&mut self.shift_sums),
+        );
+        if folded {
+            self.fold_shift_directions();
+        }
         self.wall_shear_continuity(x_held);
         stats
     }

@@ -10,7 +10,7 @@ use super::nnps::{CellList, NeighbourList};
 use super::paddle::{
     CommandDrive, CommandError, CommandLimits, PaddleCommand, PaddleDrive, PaddleState, Still,
 };
-use super::pair::{PairModel, PairState, RateStats, Rates};
+use super::pair::{FoldedShiftSums, PairModel, PairState, RateStats, Rates};
 use super::params::{Geometry, Params};
 use super::particles::Particles;
 use super::sensors::Sensors;
@@ -76,6 +76,8 @@ pub struct Flume {
     shifts: Vec<shifting::Shift>,
     shift_places: Vec<shifting::Place>,
     shift_dr: Vec<[f64; 2]>,
+    /// The folded shift's sums from the last force pass (see `shift_folded`).
+    shift_sums: Vec<FoldedShiftSums>,
     // State at the start of the step (symplectic scheme).
     x0: Vec<f64>,
     y0: Vec<f64>,
@@ -149,6 +151,7 @@ impl Flume {
             shifts: Vec::new(),
             shift_places: Vec::new(),
             shift_dr: Vec::new(),
+            shift_sums: Vec::new(),
             x0: vec![0.0; n],
             y0: vec![0.0; n],
             vx0: vec![0.0; n],

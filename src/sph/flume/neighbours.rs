@@ -96,6 +96,9 @@ impl Flume {
             for arr in [&mut r.ax, &mut r.ay, &mut r.drho] {
                 permute(&mut arr[nb..], &self.perm, &mut self.scratch_f);
             }
+            if !r.shift.is_empty() {
+                permute(&mut r.shift[nb..], &self.perm, &mut self.shift_dr);
+            }
             for i in [&mut st.max_accel_sq.1, &mut st.max_visc.1] {
                 if let Some(k) = i
                     .checked_sub(nb)

@@ -16,7 +16,7 @@ use crate::sph::{FlumeStats, SimError};
 use serde::{Deserialize, Serialize};
 
 /// Bumped whenever the snapshot's layout or meaning changes.
-const STATE_FORMAT: u32 = 3;
+const STATE_FORMAT: u32 = 4;
 
 /// Why a snapshot was refused. The flume is unchanged when one is.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -65,6 +65,8 @@ struct CarriedRates {
     ax: Vec<f64>,
     ay: Vec<f64>,
     drho: Vec<f64>,
+    /// The folded shift's directions (empty unless the shift is folded into the force pass).
+    shift: Vec<[f64; 2]>,
     stats: RateStats,
 }
 
@@ -107,6 +109,7 @@ impl Flume {
                 ax: self.rates.ax.clone(),
                 ay: self.rates.ay.clone(),
                 drho: self.rates.drho.clone(),
+                shift: self.rates.shift.clone(),
                 stats,
             }),
             sensors: self
@@ -184,10 +187,27 @@ impl Flume {
             ));
         }
         // (The extremes' particle indices only name a particle in an error report, looked up with `get`.)
-        if let Some(CarriedRates { ax, ay, drho, .. }) = &s.carried {
+        if let Some(CarriedRates {
+            ax,
+            ay,
+            drho,
+            shift,
+            ..
+        }) = &s.carried
+        {
             if [ax.len(), ay.len(), drho.len()].iter().any(|&l| l != n) {
                 return Err(StateError::Inconsistent(
                     "the carried rates do not match the particles",
+                ));
+            }
+            if shift.len() != if self.shift_folded() { n } else { 0 } {
+                return Err(StateError::Inconsistent(
+                    "the carried shift directions do not match the particles and methods",
+                ));
+            }
+            if !shift.iter().flatten().all(|x| x.is_finite()) {
+                return Err(StateError::Inconsistent(
+                    "a carried shift direction is not finite",
                 ));
             }
             if s.failed.is_none()
@@ -250,6 +270,7 @@ impl Flume {
             self.rates.ax = c.ax;
             self.rates.ay = c.ay;
             self.rates.drho = c.drho;
+            self.rates.shift = c.shift;
             c.stats
         });
         self.fit_to_particles();

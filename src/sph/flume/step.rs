@@ -111,8 +111,12 @@ impl Flume {
             self.leapfrog_predict(dt);
             self.move_paddle(t_new);
         });
-        // L4. Particle shifting, when the scene asks for it, so that the end evaluation sees where they are.
-        if self.shift_cap() > 0.0 {
+        // L4. Particle shifting, when the scene asks for it, so that the end evaluation sees where they are: along
+        //     the directions of the step's start (L1's rates) when folded into the force pass, else from a gather
+        //     of its own.
+        if self.shift_folded() {
+            timed(obs, Stage::Shift, || self.shift_by_folded(dt));
+        } else if self.shift_cap() > 0.0 {
             timed(obs, Stage::Shift, || self.shift(dt));
         }
         // L5. Pressure and rates at the end of the step, from the predicted state.

@@ -16,7 +16,7 @@ mod state;
 mod tests;
 
 pub use model::PairModel;
-pub use row::{PairTerms, ShiftSums};
+pub use row::{FoldedShiftSums, PairTerms, ShiftSums};
 pub use state::{pack, packed, PairState, LANES};
 
 use crate::sph::nnps::NeighbourList;
@@ -29,6 +29,9 @@ pub struct Rates {
     pub ax: Vec<f64>,
     pub ay: Vec<f64>,
     pub drho: Vec<f64>,
+    /// Particle shifting's direction of each fluid particle from the same pass, when the shift is folded into
+    /// it (the flume's `shift_folded`; else empty): it travels with the rates it was gathered with.
+    pub shift: Vec<[f64; 2]>,
 }
 
 impl Rates {
@@ -103,7 +106,9 @@ impl PairModel {
 
     /// Rates of every fluid and evolving boundary particle with `x ≤ x_held` (f64::INFINITY: all); those beyond
     /// get zero rates, gravity included, so that they stay exactly as they are. Mirror slots are left at zero.
-    /// `st` carries the density gradients when [`PairModel::needs_density_gradients`].
+    /// `st` carries the density gradients when [`PairModel::needs_density_gradients`]. With `shift`, particle
+    /// shifting's sums of every fluid particle go there too, one slot per particle (the shift folded into this
+    /// pass); boundary slots are left as they are.
     pub fn rates(
         &self,
         ps: &Particles,
@@ -111,6 +116,26 @@ impl PairModel {
         nl: &NeighbourList,
         x_held: f64,
         out: &mut Rates,
+        shift: Option<&mut Vec<FoldedShiftSums>>,
+    ) -> RateStats {
+        match shift {
+            // `()` slots take nothing (a Vec of a zero-sized type allocates none).
+            None => self.rates_into(ps, st, nl, x_held, out, &mut vec![(); ps.len()]),
+            Some(sums) => {
+                sums.resize(ps.len(), FoldedShiftSums::default());
+                self.rates_into(ps, st, nl, x_held, out, sums)
+            }
+        }
+    }
+
+    fn rates_into<T: ShiftSlot>(
+        &self,
+        ps: &Particles,
+        st: &[PairState],
+        nl: &NeighbourList,
+        x_held: f64,
+        out: &mut Rates,
+        shift: &mut [T],
     ) -> RateStats {
         let nb = ps.n_boundary;
         let ne = ps.n_evolving;
@@ -120,16 +145,31 @@ impl PairModel {
             .par_iter_mut()
             .zip(out.ay[nb..].par_iter_mut())
             .zip(out.drho[nb..].par_iter_mut())
+            .zip(shift[nb..].par_iter_mut())
             .enumerate()
             .with_min_len(256)
-            .fold(init, |(acc, visc, held), (k, ((ax, ay), drho))| {
+            .fold(init, |(acc, visc, held), (k, (((ax, ay), drho), slot))| {
                 let a = nb + k;
                 let sa = &st[a];
                 if sa.x > x_held {
                     (*ax, *ay, *drho) = (0.0, 0.0, 0.0);
+                    if T::SUMS {
+                        // Held particles are not shifted, but their neighbours read where they are.
+                        let s = self.shift_row(sa, nl.row(a), st, nb, false);
+                        slot.put(FoldedShiftSums {
+                            m_all: s.m_all,
+                            grad_c: s.grad_c,
+                        });
+                    }
                     return (acc, visc, held + 1);
                 }
-                let s = self.fluid_row(sa, nl.row(a), st, nb);
+                let s = if T::SUMS {
+                    let (s, sums) = self.fluid_row_and_shift(sa, nl.row(a), st, nb);
+                    slot.put(sums);
+                    s
+                } else {
+                    self.fluid_row(sa, nl.row(a), st, nb)
+                };
                 *ax = s.ax + g0;
                 *ay = s.ay + g1;
                 *drho = s.drho;
@@ -169,6 +209,26 @@ impl PairModel {
             max_visc: visc,
             held,
         }
+    }
+}
+
+/// Where the rates put particle shifting's sums: nowhere (`()`), or one [`FoldedShiftSums`] per particle.
+trait ShiftSlot: Send {
+    const SUMS: bool;
+    fn put(&mut self, sums: FoldedShiftSums);
+}
+
+impl ShiftSlot for () {
+    const SUMS: bool = false;
+    #[inline(always)]
+    fn put(&mut self, _: FoldedShiftSums) {}
+}
+
+impl ShiftSlot for FoldedShiftSums {
+    const SUMS: bool = true;
+    #[inline(always)]
+    fn put(&mut self, sums: FoldedShiftSums) {
+        *self = sums;
     }
 }
 

@@ -16,6 +16,16 @@ pub struct PairTerms {
     pub visc: f64,
 }
 
+/// What particle shifting reads of a row when the force pass gathers it ([`PairModel::fluid_row_and_shift`]):
+/// the first two sums of [`ShiftSums`], over every neighbour.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FoldedShiftSums {
+    /// M, as [`ShiftSums::m_all`].
+    pub m_all: [f64; 3],
+    /// ∇C, as [`ShiftSums::grad_c`].
+    pub grad_c: [f64; 2],
+}
+
 /// Sums over one fluid particle's neighbours for particle shifting.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct ShiftSums {
@@ -45,7 +55,8 @@ impl PairModel {
             b_index < n_boundary,
             "fluid_pair is for boundary neighbours"
         );
-        self.fluid_row_with(a, &[b_index as u32], |_| b, n_boundary)
+        self.fluid_row_with::<false, _>(a, &[b_index as u32], |_| b, n_boundary)
+            .0
     }
 
     /// Sum of [`PairTerms`] over one neighbour row, gravity excluded.
@@ -57,41 +68,75 @@ impl PairModel {
         st: &[PairState],
         n_boundary: usize,
     ) -> PairTerms {
-        self.fluid_row_with(a, row, |b| &st[b], n_boundary)
+        self.fluid_row_with::<false, _>(a, row, |b| &st[b], n_boundary)
+            .0
     }
 
+    /// [`PairModel::fluid_row`], and with it what particle shifting needs of the row when the shift is folded
+    /// into the force pass ([`FoldedShiftSums`]).
     #[inline(always)]
-    fn fluid_row_with<'s>(
+    pub fn fluid_row_and_shift(
         &self,
         a: &PairState,
         row: &[u32],
-        state: impl Fn(usize) -> &'s PairState,
+        st: &[PairState],
         n_boundary: usize,
-    ) -> PairTerms {
+    ) -> (PairTerms, FoldedShiftSums) {
+        self.fluid_row_with::<true, _>(a, row, |b| &st[b], n_boundary)
+    }
+
+    #[inline(always)]
+    fn fluid_row_with<'s, const SHIFT: bool, S: Fn(usize) -> &'s PairState>(
+        &self,
+        a: &PairState,
+        row: &[u32],
+        state: S,
+        n_boundary: usize,
+    ) -> (PairTerms, FoldedShiftSums) {
         let s = &state;
         match (self.viscous, self.needs_density_gradients(), self.riemann) {
-            (true, true, false) => self.row_kernel::<true, true, false>(a, row, s, n_boundary),
-            (true, false, false) => self.row_kernel::<true, false, false>(a, row, s, n_boundary),
-            (false, true, false) => self.row_kernel::<false, true, false>(a, row, s, n_boundary),
-            (false, false, false) => self.row_kernel::<false, false, false>(a, row, s, n_boundary),
-            (true, true, true) => self.row_kernel::<true, true, true>(a, row, s, n_boundary),
-            (true, false, true) => self.row_kernel::<true, false, true>(a, row, s, n_boundary),
-            (false, true, true) => self.row_kernel::<false, true, true>(a, row, s, n_boundary),
-            (false, false, true) => self.row_kernel::<false, false, true>(a, row, s, n_boundary),
+            (true, true, false) => {
+                self.row_kernel::<true, true, false, SHIFT>(a, row, s, n_boundary)
+            }
+            (true, false, false) => {
+                self.row_kernel::<true, false, false, SHIFT>(a, row, s, n_boundary)
+            }
+            (false, true, false) => {
+                self.row_kernel::<false, true, false, SHIFT>(a, row, s, n_boundary)
+            }
+            (false, false, false) => {
+                self.row_kernel::<false, false, false, SHIFT>(a, row, s, n_boundary)
+            }
+            (true, true, true) => self.row_kernel::<true, true, true, SHIFT>(a, row, s, n_boundary),
+            (true, false, true) => {
+                self.row_kernel::<true, false, true, SHIFT>(a, row, s, n_boundary)
+            }
+            (false, true, true) => {
+                self.row_kernel::<false, true, true, SHIFT>(a, row, s, n_boundary)
+            }
+            (false, false, true) => {
+                self.row_kernel::<false, false, true, SHIFT>(a, row, s, n_boundary)
+            }
         }
     }
 
     #[inline(always)]
-    fn row_kernel<'s, const VISCOUS: bool, const RENORM: bool, const RIEMANN: bool>(
+    fn row_kernel<
+        's,
+        const VISCOUS: bool,
+        const RENORM: bool,
+        const RIEMANN: bool,
+        const SHIFT: bool,
+    >(
         &self,
         a: &PairState,
         row: &[u32],
         state: &impl Fn(usize) -> &'s PairState,
         n_boundary: usize,
-    ) -> PairTerms {
+    ) -> (PairTerms, FoldedShiftSums) {
         let k = self.kernel;
         match k.kind() {
-            KernelKind::CubicSpline => row_sum::<VISCOUS, RENORM, RIEMANN, _, _>(
+            KernelKind::CubicSpline => row_sum::<VISCOUS, RENORM, RIEMANN, SHIFT, _, _>(
                 self,
                 a,
                 row,
@@ -99,7 +144,7 @@ impl PairModel {
                 n_boundary,
                 &|r, ir| k.f_cubic(r, ir),
             ),
-            KernelKind::WendlandC2 => row_sum::<VISCOUS, RENORM, RIEMANN, _, _>(
+            KernelKind::WendlandC2 => row_sum::<VISCOUS, RENORM, RIEMANN, SHIFT, _, _>(
                 self,
                 a,
                 row,
@@ -354,6 +399,7 @@ fn row_sum<
     const VISCOUS: bool,
     const RENORM: bool,
     const RIEMANN: bool,
+    const SHIFT: bool,
     S: Fn(usize) -> &'s PairState,
     K: Fn(f64, f64) -> f64,
 >(
@@ -363,11 +409,13 @@ fn row_sum<
     state: &S,
     n_boundary: usize,
     kernel_f: &K,
-) -> PairTerms {
+) -> (PairTerms, FoldedShiftSums) {
     let ga = [a.grad_rho[0] as f64, a.grad_rho[1] as f64];
     // Riemann pairs read pressures, not p/ρ² (recovered to within rounding).
     let p_a = a.p_over_rho2 * a.rho * a.rho;
     let mut acc = [[0.0f64; LANES]; 4];
+    // Particle shifting's M (xx, xy, yy) and ∇C (x, y), when folded: V_b F r_ab over every neighbour.
+    let mut shift = [[0.0f64; LANES]; 5];
     for chunk in row.chunks(LANES) {
         // One array per field (see `gather`: whole cache lines transposed where AVX2 is present). Padding lanes
         // hold particle a itself with no kind: dx = dy = 0 makes every one of their terms exactly zero.
@@ -477,6 +525,15 @@ fn row_sum<
             }
             // Only pairs within the support count towards the viscous time-step limit.
             acc[3][l] = acc[3][l].max(if r2 < m.support_sq { mu.abs() } else { 0.0 });
+            if SHIFT {
+                let vf = mf * b[field::INV_RHO][l];
+                let (vfx, vfy) = (vf * dx, vf * dy);
+                shift[0][l] -= vfx * dx;
+                shift[1][l] -= vfx * dy;
+                shift[2][l] -= vfy * dy;
+                shift[3][l] += vfx;
+                shift[4][l] += vfy;
+            }
         }
     }
     let mut t = PairTerms::default();
@@ -486,5 +543,14 @@ fn row_sum<
         t.ay += acc[2][l];
         t.visc = t.visc.max(acc[3][l]);
     }
-    t
+    let sums = if SHIFT {
+        let [xx, xy, yy, gx, gy] = lane_totals(&shift);
+        FoldedShiftSums {
+            m_all: [xx, xy, yy],
+            grad_c: [gx, gy],
+        }
+    } else {
+        FoldedShiftSums::default()
+    };
+    (t, sums)
 }

@@ -6,6 +6,21 @@ use crate::sph::{Stage, StageObserver, StateError};
 
 #[test]
 fn a_restored_leapfrog_state_continues_bit_identically_across_re_sorts() {
+    // With particle shifting too, whose directions the leapfrog carries with its rates (folded into the pass).
+    let shifted = [
+        "sph.integrator=\"leapfrog\"",
+        "sph.particle_shifting={method=\"lind2012\"}",
+    ];
+    let mut a = small_dam_break(&shifted);
+    assert!(a.shift_folded());
+    a.advance_to(0.0123).unwrap();
+    let snap = a.save_state();
+    a.advance_to(0.05).unwrap();
+    let mut b = small_dam_break(&shifted);
+    b.restore_state(&snap).unwrap();
+    b.advance_to(0.05).unwrap();
+    same_bits(&a, &b);
+
     let lf = ["sph.integrator=\"leapfrog\""];
     let mut a = small_dam_break(&lf);
     a.advance_to(0.0123).unwrap();
