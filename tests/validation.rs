@@ -380,10 +380,10 @@ fn sponge_reflects_under_10_percent_of_the_regular_wave() {
 /// shifting's gather folded into its force pass (2026-12-25; 157 s on 2 threads): celerity **+1.65 %** of linear
 /// (met), zero-crossing heights 0.0969 … 0.0987 m (worst −3.1 %, met), first harmonic 0.0950 … 0.0973 m, growing
 /// 0.06 % per wavelength (guard met), second harmonic −4 % of Stokes, Kr 1.2 %. Before the fold (the shift's own
-/// gather after the drift; 458 s on 1 thread beside a test run): celerity +1.58 % of linear (met), worst zero-crossing height −3.6 % (met),
-/// first harmonic 0.0951 … 0.0953 m, growing 0.60 % per wavelength (guard met), second harmonic −1 % of Stokes, Kr
-/// 0.5 %; with h = 1.5 dx as well: +1.70 %, −13.5 % and 3.38 % per wavelength (missed). The figures below are the
-/// symplectic scheme's at CFL 0.2, the scene before 2026-12-25.
+/// gather after the drift; 458 s on 1 thread beside a test run): celerity +1.58 % of linear (met), worst
+/// zero-crossing height −3.6 % (met), first harmonic 0.0951 … 0.0953 m, growing 0.60 % per wavelength (guard met),
+/// second harmonic −1 % of Stokes, Kr 0.5 %; with h = 1.5 dx as well: +1.70 %, −13.5 % and 3.38 % per wavelength
+/// (missed). The figures below are the symplectic scheme's at CFL 0.2, the scene before 2026-12-25.
 /// Measured (2026-12-18, the scene's Wendland C2 h = 2 dx, α = 0,
 /// particle shifting A = 4 and Adami walls; 547 s on 2 threads): celerity **+1.43 %** of linear (met, ±2 %).
 /// Stokes third order at the measured amplitude runs 2.0 % faster than linear, but the flume's return current,
