@@ -90,15 +90,7 @@ impl Flume {
     ) -> Result<(f64, f64, RateStats), SimError> {
         // L1. Rates at the start of the step: the last step's end evaluation, or computed now (the first step, or
         //     after a change of drive) on a list checked as the symplectic scheme checks it; and the step size.
-        let stats = match self.carried {
-            Some(s) => s,
-            None => {
-                timed(obs, Stage::Neighbours, || {
-                    self.rebuild_if(self.needs_rebuild())
-                });
-                timed(obs, Stage::Forces, || self.rates())
-            }
-        };
+        let stats = self.leapfrog_start_rates(obs);
         let (dt, lands) = self.choose_dt(stats, t_limit_s)?;
         let t_new = if lands { t_limit_s } else { self.time_s + dt };
         // L2. Neighbour list, rebuilt when the step's end positions, known exactly now (to within the shift), may
@@ -128,6 +120,20 @@ impl Flume {
         timed(obs, Stage::Correct, || self.leapfrog_correct(dt));
         self.carried = Some(end);
         Ok((dt, t_new, stats))
+    }
+
+    /// L1's rates: the carried ones, or computed now and marked carried at once, so that an L2 re-sort permutes
+    /// them (and their shift directions and extremes) with their particles.
+    pub(super) fn leapfrog_start_rates(&mut self, obs: &mut impl StageObserver) -> RateStats {
+        if let Some(s) = self.carried {
+            return s;
+        }
+        timed(obs, Stage::Neighbours, || {
+            self.rebuild_if(self.needs_rebuild())
+        });
+        let stats = timed(obs, Stage::Forces, || self.rates());
+        self.carried = Some(stats);
+        stats
     }
 
     /// The step: the stability limit, shortened to land on `t_limit_s` without leaving a sliver.

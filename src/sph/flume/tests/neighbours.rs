@@ -36,3 +36,44 @@ fn neighbour_list_holds_every_pair_within_the_support() {
         assert!(f.stats().neighbour_rebuilds > 3);
     }
 }
+
+/// L1's fresh rates (the first step's, or after a change of drive) are carried at once, so that a re-sort at L2
+/// moves them, and their folded shift directions, with their particles.
+#[test]
+fn the_leapfrogs_fresh_start_rates_follow_their_particles_through_a_re_sort() {
+    let mut f = small_dam_break(&[
+        "sph.integrator=\"leapfrog\"",
+        "sph.particle_shifting={method=\"lind2012\"}",
+    ]);
+    f.advance_to(0.02).unwrap();
+    f.carried = None;
+    f.leapfrog_start_rates(&mut ());
+    let (nb, n) = (f.ps.n_boundary, f.ps.len());
+    assert_eq!(f.rates.shift.len(), n);
+    for i in nb..n {
+        let id = f.ps.id[i] as f64;
+        (f.rates.ax[i], f.rates.ay[i], f.rates.drho[i]) = (id, -id, 0.5 * id);
+        f.rates.shift[i] = [2.0 * id, -2.0 * id];
+    }
+    // As L3's drift might: two particles trade places (across the tank), so that the re-sort must move them.
+    f.ps.x.swap(nb, n - 1);
+    f.ps.y.swap(nb, n - 1);
+    f.rebuild_neighbours();
+    assert!(
+        f.perm.iter().enumerate().any(|(k, &j)| j as usize != k),
+        "the re-sort moved no particle"
+    );
+    for i in nb..n {
+        let id = f.ps.id[i] as f64;
+        assert_eq!(
+            (
+                f.rates.ax[i],
+                f.rates.ay[i],
+                f.rates.drho[i],
+                f.rates.shift[i]
+            ),
+            (id, -id, 0.5 * id, [2.0 * id, -2.0 * id]),
+            "particle {i}"
+        );
+    }
+}
