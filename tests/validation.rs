@@ -376,8 +376,12 @@ fn sponge_reflects_under_10_percent_of_the_regular_wave() {
     );
 }
 
-/// The regular wave's own targets at H/dx = 5. Measured with the scene's leapfrog at CFL 0.4 and particle
-/// shifting's gather folded into its force pass (2026-12-25; 157 s on 2 threads): celerity **+1.65 %** of linear
+/// The regular wave's own targets at H/dx = 5. Measured with the scene's leapfrog at CFL 0.5 and particle
+/// shifting's gather folded into its force pass (2026-12-25; 111 s on 2 threads): celerity **+1.31 %** of linear
+/// (met), worst zero-crossing height −3.1 % (met), first harmonic 0.0951 … 0.0975 m, growing 0.37 % per
+/// wavelength (guard met), second harmonic −2 % of Stokes, Kr 0.8 %. At CFL 0.55: +1.46 %, −3.8 %, growing
+/// 0.32 %, −2 %, Kr 1.1 % (met); at CFL 0.6: +2.91 %, −8.9 %, growing 4.47 %, −12 %, Kr 2.6 % (celerity and height
+/// missed). At CFL 0.4 (157 s on 2 threads): celerity +1.65 % of linear
 /// (met), zero-crossing heights 0.0969 … 0.0987 m (worst −3.1 %, met), first harmonic 0.0950 … 0.0973 m, growing
 /// 0.06 % per wavelength (guard met), second harmonic −4 % of Stokes, Kr 1.2 %. Before the fold (the shift's own
 /// gather after the drift; 458 s on 1 thread beside a test run): celerity +1.58 % of linear (met), worst
