@@ -2,13 +2,14 @@
 //! test asserts, against the reference data (`data/reference/`, built in). The tests in `tests/validation.rs` and the speed–accuracy sweeps
 //! call the same functions, so a sweep's error is the test's metric.
 //!
-//! One file per case (`dam_break`, `wall_pressure`, `solitary`, `regular`, `sloshing`, `runup`, `beach`), over `measure` (the
+//! One file per case (`dam_break`, `wall_pressure`, `solitary`, `regular`, `irregular`, `sloshing`, `runup`, `beach`), over `measure` (the
 //! reference data, [`CaseError`], the probes sampled) and [`analysis`] (the signal processing and fits).
 
 pub mod analysis;
 mod beach;
 mod curves;
 mod dam_break;
+mod irregular;
 mod measure;
 mod regular;
 mod runup;
@@ -22,6 +23,7 @@ pub use dam_break::{
     dam_break, dam_break_sampled, martin_moyce, DamBreak, GATE_DELAY_RANGE_S, MARTIN_MOYCE_A_M,
     MARTIN_MOYCE_GATE_DELAY_S,
 };
+pub use irregular::{irregular, linear_surface, Irregular, IrregularGauge};
 pub use measure::{reference, sample, sample_with, CaseError, EMBEDDED};
 pub use regular::{regular, Regular};
 pub use runup::{max_runup, su_mirie};

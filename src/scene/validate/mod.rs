@@ -45,23 +45,27 @@ impl Scene {
         let mut f = crate::sph::Flume::new(self.params.clone(), self.geometry.clone())
             .with_sensors(&self.probes);
         f.set_max_lost_fraction(self.max_lost_fraction);
-        let g = self.params.gravity_m_s2[0].hypot(self.params.gravity_m_s2[1]);
-        if self.geometry.tank.paddle.is_some() {
-            let kind = match self.geometry.tank.paddle {
-                Some(PaddleGeom { flap: true, .. }) => PaddleType::Flap,
-                _ => PaddleType::Piston,
-            };
-            f.set_paddle_drive(self.paddle_motion.drive_for(
-                kind,
-                self.geometry.still_level_m(),
-                g,
-            ));
+        if let Some((drive, _)) = self.paddle_drive() {
+            f.set_paddle_drive(drive);
             if let Some(limits) = self.paddle_motion.command_limits(0.0) {
                 f.use_paddle_commands(limits)
                     .expect("a new flume's paddle is at rest");
             }
         }
         f
+    }
+
+    /// The paddle's drive as the flume gets it, and the paddle's kind; none without a paddle.
+    pub fn paddle_drive(&self) -> Option<(Box<dyn crate::sph::paddle::PaddleDrive>, PaddleType)> {
+        let kind = match self.geometry.tank.paddle.as_ref()? {
+            PaddleGeom { flap: true, .. } => PaddleType::Flap,
+            _ => PaddleType::Piston,
+        };
+        let g = self.params.gravity_m_s2[0].hypot(self.params.gravity_m_s2[1]);
+        let drive = self
+            .paddle_motion
+            .drive_for(kind, self.geometry.still_level_m(), g);
+        Some((drive, kind))
     }
 }
 
