@@ -457,6 +457,77 @@ fn regular_waves_decay_at_h_over_dx_20() {
     );
 }
 
+/// The irregular-wave targets, per surface gauge, against linear wavemaker theory driven by the scene's own paddle
+/// signal (`cases::irregular`): H_m0 = 4 σ_η within ±5 % of linear theory's (the regular wave's height
+/// tolerance), and the surface's correlation with linear theory's at least 0.9 with no time shift (a celerity
+/// error of 2 %, the regular wave's tolerance, puts the peak component about 0.3 rad behind at the gauges,
+/// cos 0.3 = 0.95; the rest is room for the second-order bound waves that linear theory leaves out). Prints every
+/// gauge's figures; returns the misses.
+fn irregular_missed(label: &str, scene: &Scene, window_s: (f64, f64)) -> Vec<String> {
+    let r = cases::irregular(scene, window_s).unwrap_or_else(|e| panic!("{e}"));
+    let mut missed = vec![];
+    for g in &r.gauges {
+        println!(
+            "{label}, dx = {} m, gauge {} ({:.2} m from the paddle), {}–{} s: H_m0 {:.4} m vs linear {:.4} m ({:+.1} %), correlation {:.3}; {} steps",
+            scene.params.dx_m,
+            g.name,
+            g.x_from_paddle_m,
+            r.window_s.0,
+            r.window_s.1,
+            g.hm0_m,
+            g.hm0_linear_m,
+            100.0 * g.hm0_error,
+            g.correlation,
+            r.steps
+        );
+        if g.hm0_error.abs() > 0.05 {
+            missed.push(format!(
+                "{}: H_m0 {:+.1} % (target ±5 %)",
+                g.name,
+                100.0 * g.hm0_error
+            ));
+        }
+        if g.correlation < 0.9 {
+            missed.push(format!(
+                "{}: correlation {:.3} (target ≥ 0.9)",
+                g.name, g.correlation
+            ));
+        }
+    }
+    assert!(!r.gauges.is_empty(), "no surface gauge");
+    missed
+}
+
+/// Irregular waves from a JONSWAP spectrum (jonswap_flume.toml: H_s = 0.06 m, T_p = 1.2 s, d = 0.5 m, 64
+/// components, seed 7; dx = 0.02 m, so H_s/dx = 3) in a 9.2 m validation flume with a 3 m sponge from 6.2 m, at
+/// the scene's gauges 3, 4 and 5 m from the paddle, over 10–25 s (the targets: [`irregular_missed`]).
+/// Measured 2026-12-25 on 2 threads, H_m0 against linear theory's and the correlation at 3 / 4 / 5 m, with the
+/// scene's methods (the leapfrog at CFL 0.5, α = 0, particle shifting A = 4, Adami walls; 157 s): **−8.9 / −10.1 /
+/// −11.0 %** (missed), 0.923 / 0.917 / 0.926 (met). With the scene's former methods (the symplectic scheme at
+/// CFL 0.2, α = 0.01, continuity walls; 556 s): −20.8 / −22.9 / −26.3 %, 0.930 / 0.926 / 0.926; the same with the
+/// leapfrog at CFL 0.5 (116 s): −20.3 / −23.1 / −26.2 %, 0.930 / 0.926 / 0.927. Linear theory's own H_m0 over
+/// the window is 0.047 m, not the spectrum's 0.06 m: fifteen seconds of 64 components spaced 1/30.7 s apart
+/// are not the whole sea, which is why the comparison is phase by phase, not with H_s.
+/// Run: `cargo test --test validation -- --ignored jonswap_sea --nocapture`.
+#[test]
+#[ignore = "missed: H_m0 −8.9 … −11.0 % of linear theory (target ±5 %), 2026-12-25; about 3 min on 2 threads"]
+fn jonswap_sea_height_and_phase_match_linear_theory() {
+    let scene = shipped(
+        "jonswap_flume.toml",
+        &[
+            "tank.length_m=9.2",
+            "fluid.0.width_m=8.9",
+            "sponge={x_start_m=6.2}",
+            "run.end_time_s=25.0",
+        ],
+    );
+    assert_met(irregular_missed(
+        "JONSWAP H_s = 0.06 m, T_p = 1.2 s, d = 0.5 m",
+        &scene,
+        (10.0, 25.0),
+    ));
+}
+
 /// The first sloshing mode of a closed tank (sloshing_mode1.toml: W = 0.78 m, d = 0.65 m, kd = 2.62, dx =
 /// 0.02 m, 1,268 fluid particles) against linear dispersion ω² = g k tanh kd, k = π/W: the mean zero up-crossing
 /// period of the free oscillation (4 to 12 s, eight waves) at both gauges within 1 %. Linear theory leaves out the
