@@ -528,6 +528,28 @@ fn jonswap_sea_height_and_phase_match_linear_theory() {
     ));
 }
 
+/// The seed's irregular case as the scene ships it (irregular_zheng2012.toml: one group of four tanh-blended
+/// cycles of 0.8–1.6 s over the first 5 s, d = 0.65 m, dx = 0.02 m, 16 m flume), at its six gauges 7.5–10.5 m
+/// from the paddle, over the whole 20 s record, while the group passes (the targets: [`irregular_missed`]).
+/// Measured 2026-12-25 on 2 threads, H_m0 against linear theory's and the correlation at 7.5 … 10.5 m, with the
+/// scene's methods (the leapfrog at CFL 0.5, α = 0, particle shifting A = 4, Adami walls; about 330 s):
+/// **−6.5 / −6.8 / −7.6 / −7.7 / −8.5 / −9.0 %** (missed), 0.893 / 0.887 / 0.883 / 0.882 / 0.875 / 0.869 (missed).
+/// With the scene's former methods (the symplectic scheme at CFL 0.2, α = 0.01, continuity walls; 1,201 s):
+/// −18.1 / −19.0 / −20.1 / −21.0 / −22.1 / −23.5 %, 0.909 / 0.906 / 0.901 / 0.899 / 0.893 / 0.886. The group's
+/// shortest cycle (0.8 s, H ≈ 0.08 m by linear theory, H/L ≈ 0.08) is steep, and linear theory leaves its own
+/// nonlinearity out: how much of the miss that is was not measured.
+/// Run: `cargo test --test validation -- --ignored irregular_cycles --nocapture`.
+#[test]
+#[ignore = "missed: H_m0 −6.5 … −9.0 % of linear theory (target ±5 %), correlation 0.87–0.89 (≥ 0.9), 2026-12-25; about 6 min on 2 threads"]
+fn irregular_cycles_height_and_phase_match_linear_theory() {
+    let scene = shipped("irregular_zheng2012.toml", &["run.end_time_s=20.0"]);
+    assert_met(irregular_missed(
+        "irregular cycles, d = 0.65 m",
+        &scene,
+        (0.0, 20.0),
+    ));
+}
+
 /// The first sloshing mode of a closed tank (sloshing_mode1.toml: W = 0.78 m, d = 0.65 m, kd = 2.62, dx =
 /// 0.02 m, 1,268 fluid particles) against linear dispersion ω² = g k tanh kd, k = π/W: the mean zero up-crossing
 /// period of the free oscillation (4 to 12 s, eight waves) at both gauges within 1 %. Linear theory leaves out the
