@@ -502,16 +502,19 @@ mod tests {
         assert!(blew_up_on_density(&c), "{c:?}");
     }
 
-    /// The paddle-signal edge: the seed's irregular cycles blended by its tanh run with a smooth paddle force
-    /// (largest 5 ms jump 11 % of the force's range); unblended, the velocity jumps at each junction hit the
-    /// paddle force with water-hammer spikes of 53 % of its range (degraded). Neither blows up at these amplitudes.
+    /// The paddle-signal edge: the seed's irregular cycles blended by its tanh run with a smooth paddle force;
+    /// unblended, the velocity jumps at each junction are accelerations without bound, which the scene's Adami
+    /// walls (since 2026-12-25) put into the paddle's extrapolated pressure: at the first junction (t = 1.2 s) a
+    /// density leaves its bounds (blew up), as the seed reports the unblended signal unstable. With
+    /// the seed's continuity walls (the scene's before) the jumps only hit the paddle force with water-hammer
+    /// spikes of 53 % of its range (degraded; blended 11 %).
     #[test]
-    fn the_unblended_paddle_signal_degrades_and_the_blended_one_runs() {
+    fn the_unblended_paddle_signal_blows_up_and_the_blended_one_runs() {
         let (s, _) = dirs();
         let blended = paddle_signal_cell(&s, true, 1.0).unwrap();
         assert_eq!(blended.outcome.name(), "stable", "{blended:?}");
         let raw = paddle_signal_cell(&s, false, 1.0).unwrap();
-        assert_eq!(raw.outcome.name(), "degraded", "{raw:?}");
+        assert!(blew_up_on_density(&raw), "{raw:?}");
     }
 
     /// The long-run edge between kernels: still water with the default cubic spline (h = 1.3 dx) rearranges its
