@@ -505,7 +505,9 @@ fn irregular_missed(label: &str, scene: &Scene, window_s: (f64, f64)) -> Vec<Str
 /// scene's methods (the leapfrog at CFL 0.5, α = 0, particle shifting A = 4, Adami walls; 157 s): **−8.9 / −10.1 /
 /// −11.0 %** (missed), 0.923 / 0.917 / 0.926 (met). With the scene's former methods (the symplectic scheme at
 /// CFL 0.2, α = 0.01, continuity walls; 556 s): −20.8 / −22.9 / −26.3 %, 0.930 / 0.926 / 0.926; the same with the
-/// leapfrog at CFL 0.5 (116 s): −20.3 / −23.1 / −26.2 %, 0.930 / 0.926 / 0.927. Linear theory's own H_m0 over
+/// leapfrog at CFL 0.5 (116 s): −20.3 / −23.1 / −26.2 %, 0.930 / 0.926 / 0.927. At dx = 0.01 m with the
+/// scene's methods (`SPHFLUME_VALIDATION_SET='sph.dx_m=0.01'`, 1,427 s): −7.3 / −8.0 / −7.9 %, and the correlation
+/// fell to 0.737 / 0.761 / 0.790 (not yet understood). Linear theory's own H_m0 over
 /// the window is 0.047 m, not the spectrum's 0.06 m: fifteen seconds of 64 components spaced 1/30.7 s apart
 /// are not the whole sea, which is why the comparison is phase by phase, not with H_s.
 /// Run: `cargo test --test validation -- --ignored jonswap_sea --nocapture`.
