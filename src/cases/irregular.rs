@@ -74,12 +74,13 @@ pub fn irregular(scene: &Scene, window_s: (f64, f64)) -> Result<Irregular, CaseE
     let x_paddle = paddle_rest_x_m(scene);
     let (t, cols, steps) = sample(scene, DT_S, t1)?;
     let stroke: Vec<f64> = t.iter().map(|&ti| drive.at(ti).x_m).collect();
+    let theory = LinearWavemaker::new(&stroke, DT_S, depth, kind, G);
     let in_window: Vec<usize> = (0..t.len()).filter(|&k| t[k] >= t0 && t[k] <= t1).collect();
     let gauges = gauges
         .into_iter()
         .map(|(i, name, x)| {
             let dist = x - x_paddle;
-            let lin = linear_surface(&stroke, DT_S, dist, depth, kind, G);
+            let lin = theory.surface_at(dist);
             let sim: Vec<f64> = in_window.iter().map(|&k| cols[i][k]).collect();
             let lin: Vec<f64> = in_window.iter().map(|&k| lin[k]).collect();
             let (hm0, hm0_lin) = (4.0 * std_dev(&sim), 4.0 * std_dev(&lin));
@@ -100,55 +101,74 @@ pub fn irregular(scene: &Scene, window_s: (f64, f64)) -> Result<Irregular, CaseE
     })
 }
 
-/// Linear theory's surface elevation (m) at `x_m` from the paddle, at the times of `stroke`, the paddle's
-/// displacement sampled every `dt_s` from rest at t = 0. Per Fourier component of angular frequency ω:
-/// `η̂ = i (H/S)(k) X̂ e^{−ikx}`, `ω² = g k tanh kd`. The record is tapered to rest after its end over a fifth of
-/// its length and padded with as much rest again, so that the transform's periodic copy does not reach back into
-/// it (the fastest linear wave, √(gd), would need the padding's length to bring the taper's waves round).
-pub fn linear_surface(
-    stroke: &[f64],
+/// Linear wavemaker theory for one paddle record: the displacement's transform, taken once, then sent to any
+/// gauge. Per Fourier component of angular frequency ω: `η̂ = i (H/S)(k) X̂ e^{−ikx}`, `ω² = g k tanh kd`. The
+/// record is tapered to rest after its end over a fifth of its length and padded with as much rest again, so that
+/// the transform's periodic copy does not reach back into it (the fastest linear wave, √(gd), would need the
+/// padding's length to bring the taper's waves round).
+pub struct LinearWavemaker {
+    /// X̂ with the mean and Nyquist bins zeroed (a displaced paddle at rest makes no wave; the Nyquist bin has no
+    /// phase to give it).
+    spectrum: Vec<Complex64>,
+    inverse: std::sync::Arc<dyn rustfft::Fft<f64>>,
+    n_rec: usize,
     dt_s: f64,
-    x_m: f64,
     depth_m: f64,
     kind: PaddleType,
     g: f64,
-) -> Vec<f64> {
-    let n_rec = stroke.len();
-    if n_rec == 0 {
-        return vec![];
+}
+
+impl LinearWavemaker {
+    /// From the paddle's displacement `stroke` (m), sampled every `dt_s` from rest at t = 0.
+    pub fn new(stroke: &[f64], dt_s: f64, depth_m: f64, kind: PaddleType, g: f64) -> Self {
+        let n_rec = stroke.len();
+        let n_taper = (n_rec / 5).max(1);
+        let n = 2 * (n_rec + n_taper);
+        let last = stroke.last().copied().unwrap_or(0.0);
+        let mut spectrum: Vec<Complex64> = stroke
+            .iter()
+            .map(|&x| Complex64::new(x, 0.0))
+            .chain((1..=n_taper).map(|j| {
+                let s = j as f64 / n_taper as f64;
+                Complex64::new(last * (1.0 - s * s * (3.0 - 2.0 * s)), 0.0)
+            }))
+            .chain(std::iter::repeat_n(
+                Complex64::new(0.0, 0.0),
+                n - n_rec - n_taper,
+            ))
+            .collect();
+        let mut planner = FftPlanner::new();
+        planner.plan_fft_forward(n).process(&mut spectrum);
+        spectrum[0] = Complex64::new(0.0, 0.0);
+        if n % 2 == 0 {
+            spectrum[n / 2] = Complex64::new(0.0, 0.0);
+        }
+        LinearWavemaker {
+            spectrum,
+            inverse: planner.plan_fft_inverse(n),
+            n_rec,
+            dt_s,
+            depth_m,
+            kind,
+            g,
+        }
     }
-    let n_taper = (n_rec / 5).max(1);
-    let n = 2 * (n_rec + n_taper);
-    let last = stroke[n_rec - 1];
-    let mut z: Vec<Complex64> = stroke
-        .iter()
-        .map(|&x| Complex64::new(x, 0.0))
-        .chain((1..=n_taper).map(|j| {
-            let s = j as f64 / n_taper as f64;
-            Complex64::new(last * (1.0 - s * s * (3.0 - 2.0 * s)), 0.0)
-        }))
-        .chain(std::iter::repeat_n(
-            Complex64::new(0.0, 0.0),
-            n - n_rec - n_taper,
-        ))
-        .collect();
-    let mut planner = FftPlanner::new();
-    planner.plan_fft_forward(n).process(&mut z);
-    // The mean (a displaced paddle at rest makes no wave) and the Nyquist bin (no phase to give it) carry none.
-    z[0] = Complex64::new(0.0, 0.0);
-    if n % 2 == 0 {
-        z[n / 2] = Complex64::new(0.0, 0.0);
+
+    /// The surface elevation (m) at `x_m` from the paddle, at the record's times.
+    pub fn surface_at(&self, x_m: f64) -> Vec<f64> {
+        let n = self.spectrum.len();
+        let mut z = self.spectrum.clone();
+        for j in 1..n.div_ceil(2) {
+            let omega = 2.0 * std::f64::consts::PI * j as f64 / (n as f64 * self.dt_s);
+            let k = dispersion_k(omega, self.depth_m, self.g);
+            let f = Complex64::new(0.0, transfer_height_over_stroke(self.kind, k, self.depth_m))
+                * Complex64::from_polar(1.0, -k * x_m);
+            z[j] *= f;
+            z[n - j] *= f.conj();
+        }
+        self.inverse.process(&mut z);
+        z[..self.n_rec].iter().map(|c| c.re / n as f64).collect()
     }
-    for j in 1..n.div_ceil(2) {
-        let omega = 2.0 * std::f64::consts::PI * j as f64 / (n as f64 * dt_s);
-        let k = dispersion_k(omega, depth_m, g);
-        let f = Complex64::new(0.0, transfer_height_over_stroke(kind, k, depth_m))
-            * Complex64::from_polar(1.0, -k * x_m);
-        z[j] *= f;
-        z[n - j] *= f.conj();
-    }
-    planner.plan_fft_inverse(n).process(&mut z);
-    z[..n_rec].iter().map(|c| c.re / n as f64).collect()
 }
 
 fn mean(v: &[f64]) -> f64 {
@@ -189,10 +209,11 @@ mod tests {
         let (h, period, d) = (0.05, 1.2, 0.5);
         let drive = Biesel::new(h, period, d, 2.0 * period, G);
         let stroke: Vec<f64> = (0..3000).map(|k| drive.at(k as f64 * DT_S).x_m).collect();
+        let theory = LinearWavemaker::new(&stroke, DT_S, d, PaddleType::Piston, G);
         let omega = 2.0 * std::f64::consts::PI / period;
         let k = dispersion_k(omega, d, G);
         for x in [0.0, 1.7, 4.0] {
-            let eta = linear_surface(&stroke, DT_S, x, d, PaddleType::Piston, G);
+            let eta = theory.surface_at(x);
             // The steady wave, from well after the ramp's slowest waves reach x to well before the taper.
             let mut worst: f64 = 0.0;
             for (k_t, e) in eta.iter().enumerate().take(2500).skip(1500) {
