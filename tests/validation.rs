@@ -462,7 +462,8 @@ fn regular_waves_decay_at_h_over_dx_20() {
 /// tolerance), and the surface's correlation with linear theory's at least 0.9 with no time shift (a celerity
 /// error of 2 %, the regular wave's tolerance, puts the peak component about 0.3 rad behind at the gauges,
 /// cos 0.3 = 0.95; the rest is room for the second-order bound waves that linear theory leaves out). Prints every
-/// gauge's figures; returns the misses.
+/// gauge's figures, and its bands (`cases::IrregularBand`: where in frequency a miss lies; printed, not asserted);
+/// returns the misses.
 fn irregular_missed(label: &str, scene: &Scene, window_s: (f64, f64)) -> Vec<String> {
     let r = cases::irregular(scene, window_s).unwrap_or_else(|e| panic!("{e}"));
     let mut missed = vec![];
@@ -480,6 +481,16 @@ fn irregular_missed(label: &str, scene: &Scene, window_s: (f64, f64)) -> Vec<Str
             g.correlation,
             r.steps
         );
+        for b in &g.bands {
+            println!(
+                "    {:.2}–{:.2} Hz: {:4.1} % of linear theory's variance, gain {:.3}, lag {:+.3} s",
+                b.f_lo_hz,
+                b.f_hi_hz,
+                100.0 * b.linear_share,
+                b.gain,
+                b.lag_s
+            );
+        }
         if g.hm0_error.abs() > 0.05 {
             missed.push(format!(
                 "{}: H_m0 {:+.1} % (target ±5 %)",

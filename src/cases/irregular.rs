@@ -29,7 +29,31 @@ pub struct IrregularGauge {
     /// Correlation of the measured surface with linear theory's over the window, with no time shift: 1 when
     /// every component arrives with its phase, lower when the celerity is off or the wave's shape is not linear.
     pub correlation: f64,
+    /// The comparison split by frequency band ([`IrregularBand`]), so that a miss can be placed: a gain short in
+    /// every band is the paddle's, one that falls with frequency the resolution's, a lag the celerity's.
+    pub bands: Vec<IrregularBand>,
 }
+
+/// One frequency band of one gauge's record against linear theory's, over the window.
+#[derive(Clone, Debug)]
+pub struct IrregularBand {
+    /// The band's edges (Hz): [`BAND_EDGES`] times the peak frequency of linear theory's surface at the gauge.
+    pub f_lo_hz: f64,
+    pub f_hi_hz: f64,
+    /// Linear theory's share of its variance over the window that falls in this band.
+    pub linear_share: f64,
+    /// √(measured variance / linear variance) in the band: the height's ratio for that band's waves.
+    pub gain: f64,
+    /// The time (s) by which the measured band lags linear theory's, from the phase of the cross-spectrum at the
+    /// band's energy-weighted frequency (`τ = −arg Σ S L* / (2π f)`; positive: the waves arrive late, as when the
+    /// celerity is low). Taken modulo one period of that frequency, so a lag above half a period wraps.
+    pub lag_s: f64,
+}
+
+/// The band edges as multiples of the peak frequency f_p: below the peak, about it, its free and bound second
+/// harmonics' reach (2 f_p, 3 f_p), and above, where a paddle that drives to 3 f_p puts nothing and any variance
+/// is noise or a third-order wave. The last edge is the sampling's Nyquist frequency.
+pub const BAND_EDGES: [f64; 5] = [0.0, 0.7, 1.3, 2.0, 3.0];
 
 /// Irregular waves' figures.
 #[derive(Clone, Debug)]
@@ -91,6 +115,7 @@ pub fn irregular(scene: &Scene, window_s: (f64, f64)) -> Result<Irregular, CaseE
                 hm0_linear_m: hm0_lin,
                 hm0_error: hm0 / hm0_lin - 1.0,
                 correlation: correlation(&sim, &lin),
+                bands: bands(&sim, &lin, DT_S),
             }
         })
         .collect();
@@ -180,6 +205,71 @@ fn std_dev(v: &[f64]) -> f64 {
     (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len().max(1) as f64).sqrt()
 }
 
+/// The comparison of `sim` with `lin` (equal lengths, sampled every `dt_s`) in the bands of [`BAND_EDGES`]
+/// about linear theory's peak frequency (its periodogram's largest bin in the peak region found by smoothing over
+/// five bins). Both records lose
+/// their means; neither is tapered, as both are cut by the same window and leak alike.
+pub fn bands(sim: &[f64], lin: &[f64], dt_s: f64) -> Vec<IrregularBand> {
+    let n = sim.len().min(lin.len());
+    if n < 8 {
+        return vec![];
+    }
+    let transform = |v: &[f64]| {
+        let m = mean(&v[..n]);
+        let mut z: Vec<Complex64> = v[..n].iter().map(|&x| Complex64::new(x - m, 0.0)).collect();
+        FftPlanner::new().plan_fft_forward(n).process(&mut z);
+        z
+    };
+    let (s, l) = (transform(sim), transform(lin));
+    let half = n / 2;
+    let df = 1.0 / (n as f64 * dt_s);
+    let power: Vec<f64> = (0..=half).map(|j| l[j].norm_sqr()).collect();
+    let smoothed = |j: usize| -> f64 {
+        let (a, b) = (j.saturating_sub(2).max(1), (j + 2).min(half));
+        power[a..=b].iter().sum::<f64>() / (b + 1 - a) as f64
+    };
+    let region = (1..=half)
+        .max_by(|&a, &b| smoothed(a).total_cmp(&smoothed(b)))
+        .unwrap_or(1);
+    // The smoothing finds the spectrum's peak region against one spiky bin; the peak is its largest bin.
+    let peak = (region.saturating_sub(2).max(1)..=(region + 2).min(half))
+        .max_by(|&a, &b| power[a].total_cmp(&power[b]))
+        .unwrap_or(region);
+    let f_p = peak as f64 * df;
+    let total: f64 = power[1..=half].iter().sum();
+    let mut edges: Vec<f64> = BAND_EDGES.iter().map(|e| e * f_p).collect();
+    edges.push(half as f64 * df + 0.5 * df);
+    edges
+        .windows(2)
+        .map(|w| {
+            let (mut ss, mut ll, mut fl) = (0.0, 0.0, 0.0);
+            let mut cross = Complex64::new(0.0, 0.0);
+            for j in (1..=half).filter(|&j| (j as f64 * df) >= w[0] && (j as f64 * df) < w[1]) {
+                ss += s[j].norm_sqr();
+                ll += l[j].norm_sqr();
+                fl += j as f64 * df * l[j].norm_sqr();
+                cross += s[j] * l[j].conj();
+            }
+            let f_c = if ll > 0.0 {
+                fl / ll
+            } else {
+                0.5 * (w[0] + w[1])
+            };
+            IrregularBand {
+                f_lo_hz: w[0],
+                f_hi_hz: w[1].min(half as f64 * df),
+                linear_share: if total > 0.0 { ll / total } else { 0.0 },
+                gain: if ll > 0.0 { (ss / ll).sqrt() } else { f64::NAN },
+                lag_s: if f_c > 0.0 {
+                    -cross.arg() / (2.0 * std::f64::consts::PI * f_c)
+                } else {
+                    0.0
+                },
+            }
+        })
+        .collect()
+}
+
 /// Pearson's correlation of two equally long series (0 when either is constant).
 fn correlation(a: &[f64], b: &[f64]) -> f64 {
     let (ma, mb) = (mean(a), mean(b));
@@ -222,6 +312,41 @@ mod tests {
                 worst = worst.max((e - want).abs());
             }
             assert!(worst < 0.02 * h, "x = {x} m: worst {worst} m");
+        }
+    }
+
+    /// Two components, one at the peak and one at 2.4 f_p: the measured record is the first at 0.9 of its height
+    /// and 0.05 s late, the second at 1.5 of its height and on time. Each band returns its own gain and lag, and
+    /// the empty bands hold no variance.
+    #[test]
+    fn the_bands_place_a_gain_and_a_lag_in_their_own_band() {
+        let (dt, n) = (0.02, 1500);
+        // Whole periods in the record, so that neither component leaks into the other's band.
+        let (f1, f2) = (20.0 / (n as f64 * dt), 48.0 / (n as f64 * dt));
+        let w = |f: f64, t: f64| (2.0 * std::f64::consts::PI * f * t).cos();
+        let lin: Vec<f64> = (0..n)
+            .map(|k| k as f64 * dt)
+            .map(|t| 0.03 * w(f1, t) + 0.005 * w(f2, t))
+            .collect();
+        let sim: Vec<f64> = (0..n)
+            .map(|k| k as f64 * dt)
+            .map(|t| 0.9 * 0.03 * w(f1, t - 0.05) + 1.5 * 0.005 * w(f2, t))
+            .collect();
+        let b = bands(&sim, &lin, dt);
+        assert_eq!(b.len(), BAND_EDGES.len());
+        assert!((b[1].f_lo_hz - 0.7 * f1).abs() < 1e-9, "{b:?}");
+        assert!(
+            (b[1].gain - 0.9).abs() < 1e-6 && (b[1].lag_s - 0.05).abs() < 1e-6,
+            "{b:?}"
+        );
+        assert!(
+            (b[3].gain - 1.5).abs() < 1e-6 && b[3].lag_s.abs() < 1e-6,
+            "{b:?}"
+        );
+        let share = 0.03f64.powi(2) / (0.03f64.powi(2) + 0.005f64.powi(2));
+        assert!((b[1].linear_share - share).abs() < 1e-9, "{b:?}");
+        for i in [0, 2, 4] {
+            assert!(b[i].linear_share < 1e-20, "{b:?}");
         }
     }
 }

@@ -23,7 +23,9 @@ pub use dam_break::{
     dam_break, dam_break_sampled, martin_moyce, DamBreak, GATE_DELAY_RANGE_S, MARTIN_MOYCE_A_M,
     MARTIN_MOYCE_GATE_DELAY_S,
 };
-pub use irregular::{irregular, Irregular, IrregularGauge, LinearWavemaker};
+pub use irregular::{
+    irregular, Irregular, IrregularBand, IrregularGauge, LinearWavemaker, BAND_EDGES,
+};
 pub use measure::{reference, sample, sample_with, CaseError, EMBEDDED};
 pub use regular::{regular, Regular};
 pub use runup::{max_runup, su_mirie};
