@@ -234,15 +234,18 @@ fn still_water_bed_pressure_is_rho_g_h_and_particles_stay_still() {
 /// (the scene's kernel; the cubic spline at h = 1.3 dx lost 13.5 % of the crest between 1.5 and 2.5 m):
 /// celerity between the gauges at 1.5 and 3.5 m against √(g(d + H)) within 1 %; height loss between them under
 /// 3 %; the profile at t = 4 s against Boussinesq (shape, crest aligned; RMS stated, no tolerance given).
+/// Measured (2026-12-25, 2 threads) with the scene's leapfrog at CFL 0.5: celerity +0.57 % (met), height loss
+/// 2.05 % over 2 m (met), profile RMS 1.7 % of H, crest 23 mm ahead; 332 s. At CFL 0.6: +1.38 %, 9.90 % (both
+/// missed), 7.7 %. The figures below are the symplectic scheme's at CFL 0.2, the scene before 2026-12-25.
 /// Measured (2026-12-14) with the scene's α = 0 and c0 = 28 m/s: celerity +0.55 % (met), height loss 2.19 % over
 /// 2 m (met), profile RMS 1.7 % of H, crest 23 mm ahead of theory's position at 4 s. With the default c0 =
 /// 10.8 m/s: +0.55 %, 3.75 % (missed), 2.4 %; with that c0 and α = 0.01: −0.57 %, 6.4 %, 3.7 %, 4 mm behind.
 /// With the regular-wave scene's Adami walls (2026-12-18): +0.80 %, 2.05 %, 1.9 %, 21 mm ahead: met, no clear
 /// gain, so the scene keeps continuity walls.
-/// About 12 min on 2 cores, so not in CI.
+/// About 6 min on 2 cores (12 min with the symplectic scheme), so not in CI.
 /// Run: `cargo test --test validation -- --ignored solitary --nocapture`.
 #[test]
-#[ignore = "met (celerity +0.55 %, height loss 2.19 % over 2 m), but about 12 min on 2 cores"]
+#[ignore = "met (celerity +0.57 %, height loss 2.05 % over 2 m, 2026-12-25), but about 6 min on 2 cores"]
 fn solitary_wave_celerity_height_and_profile() {
     let scene = shipped(
         "solitary_zheng2012.toml",
