@@ -486,12 +486,13 @@ fn irregular_missed(label: &str, scene: &Scene, window_s: (f64, f64)) -> Vec<Str
         );
         for b in &g.bands {
             println!(
-                "    {:.2}–{:.2} Hz: {:4.1} % of linear theory's variance, gain {:.3}, lag {:+.3} s",
+                "    {:.2}–{:.2} Hz: {:4.1} % of linear theory's variance, gain {:.3}, lag {:+.3} s, coherence {:.3}",
                 b.f_lo_hz,
                 b.f_hi_hz,
                 100.0 * b.linear_share,
                 b.gain,
-                b.lag_s
+                b.lag_s,
+                b.coherence
             );
         }
         if g.hm0_error.abs() > 0.05 {
@@ -553,7 +554,11 @@ fn jonswap_sea_height_and_phase_match_linear_theory() {
 /// With the scene's former methods (the symplectic scheme at CFL 0.2, α = 0.01, continuity walls; 1,201 s):
 /// −18.1 / −19.0 / −20.1 / −21.0 / −22.1 / −23.5 %, 0.909 / 0.906 / 0.901 / 0.899 / 0.893 / 0.886. The group's
 /// shortest cycle (0.8 s, H ≈ 0.08 m by linear theory, H/L ≈ 0.08) is steep, and linear theory leaves its own
-/// nonlinearity out: how much of the miss that is was not measured.
+/// nonlinearity out. By band (`cases::IrregularBand`, 2026-12-25, the scene's methods): the miss is in the
+/// energetic band, not the short waves. At 0.59–1.10 Hz (81 % of the variance) the gain is 0.937 at 7.5 m and
+/// 0.909 at 10.5 m, and the band arrives 0.075–0.090 s early (its celerity about 1.5–2 % above linear
+/// dispersion's, as the regular wave's +1.3 %; a lead of 0.08 s at 0.85 Hz alone makes the correlation cos 0.43
+/// = 0.91). At 1.10–1.70 Hz (3 % of the variance) the gain is 0.68–0.76.
 /// Run: `cargo test --test validation -- --ignored irregular_cycles --nocapture`.
 #[test]
 #[ignore = "missed: H_m0 −6.5 … −9.0 % of linear theory (target ±5 %), correlation 0.87–0.89 (≥ 0.9), 2026-12-25; about 6 min on 2 threads"]

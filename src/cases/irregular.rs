@@ -48,6 +48,9 @@ pub struct IrregularBand {
     /// band's energy-weighted frequency (`τ = −arg Σ S L* / (2π f)`; positive: the waves arrive late, as when the
     /// celerity is low). Taken modulo one period of that frequency, so a lag above half a period wraps.
     pub lag_s: f64,
+    /// |Σ S L*| / √(Σ|S|² Σ|L|²) over the band's bins: 1 when the measured band is linear theory's shifted in
+    /// phase and scaled, lower when it holds waves that linear theory does not make (then `lag_s` means little).
+    pub coherence: f64,
 }
 
 /// The band edges as multiples of the peak frequency f_p: below the peak, about it, its free and bound second
@@ -265,6 +268,11 @@ pub fn bands(sim: &[f64], lin: &[f64], dt_s: f64) -> Vec<IrregularBand> {
                 } else {
                     0.0
                 },
+                coherence: if ss > 0.0 && ll > 0.0 {
+                    cross.norm() / (ss * ll).sqrt()
+                } else {
+                    0.0
+                },
             }
         })
         .collect()
@@ -316,8 +324,9 @@ mod tests {
     }
 
     /// Two components, one at the peak and one at 2.4 f_p: the measured record is the first at 0.9 of its height
-    /// and 0.05 s late, the second at 1.5 of its height and on time. Each band returns its own gain and lag, and
-    /// the empty bands hold no variance.
+    /// and 0.05 s late, the second at 1.5 of its height and on time. Each band returns its own gain and lag, at
+    /// full coherence, and the empty bands hold no variance. Then a third component that linear theory lacks, in
+    /// the second's band, at a bin of its own and as large: that band's coherence falls to 1/√2.
     #[test]
     fn the_bands_place_a_gain_and_a_lag_in_their_own_band() {
         let (dt, n) = (0.02, 1500);
@@ -343,10 +352,22 @@ mod tests {
             (b[3].gain - 1.5).abs() < 1e-6 && b[3].lag_s.abs() < 1e-6,
             "{b:?}"
         );
+        assert!(
+            (b[1].coherence - 1.0).abs() < 1e-9 && (b[3].coherence - 1.0).abs() < 1e-9,
+            "{b:?}"
+        );
         let share = 0.03f64.powi(2) / (0.03f64.powi(2) + 0.005f64.powi(2));
         assert!((b[1].linear_share - share).abs() < 1e-9, "{b:?}");
         for i in [0, 2, 4] {
             assert!(b[i].linear_share < 1e-20, "{b:?}");
         }
+        let f3 = 50.0 / (n as f64 * dt);
+        let extra: Vec<f64> = sim
+            .iter()
+            .enumerate()
+            .map(|(k, s)| s + 1.5 * 0.005 * w(f3, k as f64 * dt))
+            .collect();
+        let b = bands(&extra, &lin, dt);
+        assert!((b[3].coherence - 0.5f64.sqrt()).abs() < 1e-6, "{b:?}");
     }
 }
