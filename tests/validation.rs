@@ -522,7 +522,11 @@ fn irregular_missed(label: &str, scene: &Scene, window_s: (f64, f64)) -> Vec<Str
 /// CFL 0.2, α = 0.01, continuity walls; 556 s): −20.8 / −22.9 / −26.3 %, 0.930 / 0.926 / 0.926; the same with the
 /// leapfrog at CFL 0.5 (116 s): −20.3 / −23.1 / −26.2 %, 0.930 / 0.926 / 0.927. At dx = 0.01 m with the
 /// scene's methods (`SPHFLUME_VALIDATION_SET='sph.dx_m=0.01'`, 1,427 s): −7.3 / −8.0 / −7.9 %, and the correlation
-/// fell to 0.737 / 0.761 / 0.790 (not yet understood). Linear theory's own H_m0 over
+/// fell to 0.737 / 0.761 / 0.790. By band (docs/validation.md, "Where the irregular waves' height misses lie"):
+/// at dx = 0.02 m about half the missing variance is the energetic band's (gain 0.95 → 0.92 from 3 to 5 m) and
+/// half the waves' above 1.3 f_p (gain 0.72–0.79); at dx = 0.01 m those shorter waves keep more of their height
+/// but arrive 0.18 s early at every gauge, about a quarter of their period, which is the correlation's fall (not
+/// yet explained: made at or near the paddle, since the lead does not grow along the flume). Linear theory's own H_m0 over
 /// the window is 0.047 m, not the spectrum's 0.06 m: fifteen seconds of 64 components spaced 1/30.7 s apart
 /// are not the whole sea, which is why the comparison is phase by phase, not with H_s.
 /// Run: `cargo test --test validation -- --ignored jonswap_sea --nocapture`.
