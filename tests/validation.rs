@@ -433,8 +433,13 @@ fn regular_waves_celerity_height_harmonics_and_decay() {
 }
 
 /// The decay guard at H/dx = 10 (dx = 0.01 m, 45,500 fluid particles), with the scene's methods (particle
-/// shifting A = 4, Adami walls). Measured 2026-12-18 with the symplectic scheme at CFL 0.2, before the scene took
-/// the leapfrog at CFL 0.4 (2 threads, 4,769 s, partly beside profiling on one core; not re-run since): the
+/// shifting A = 4, Adami walls). Measured 2026-12-25 with the scene's leapfrog at CFL 0.5 (2 threads, 941 s): the
+/// first harmonic 0.0927 / 0.0971 / 0.0948 / 0.0967 / 0.0939 m at 2.0 … 3.5 m, a fitted decay of **−0.63 %** per
+/// wavelength (it grows: met); zero-crossing 1.68 %. Beside it: celerity +0.52 % of linear (−0.93 % against Stokes
+/// third order relative to the weighted current −0.0092 m/s), zero-crossing heights 0.0979 … 0.1003 m (worst
+/// −2.1 %), second harmonic +1 % of Stokes, Kr 1.0 %.
+/// Measured 2026-12-18 with the symplectic scheme at CFL 0.2, the scene before
+/// 2026-12-25 (2 threads, 4,769 s, partly beside profiling on one core): the
 /// first harmonic 0.0927 / 0.0964 / 0.0953 / 0.0967 / 0.0940 m at 2.0 … 3.5 m, a fitted decay of **−1.02 %** per
 /// wavelength (it grows: met, < 2 %); zero-crossing −0.90 %. Beside it, not asserted here: celerity +0.41 % of
 /// linear (−1.03 % against Stokes third order relative to the weighted current −0.0089 m/s), zero-crossing heights
@@ -443,15 +448,15 @@ fn regular_waves_celerity_height_harmonics_and_decay() {
 /// height −6.8 %, second harmonic −13 %, Kr 2.1 %.
 /// Run: `cargo test --test validation -- --ignored regular_waves_decay_at_h_over_dx_10 --nocapture`.
 #[test]
-#[ignore = "met (first harmonic −1.02 %/L, 2026-12-18); about 80 min on 2 cores"]
+#[ignore = "met (first harmonic −0.63 %/L, 2026-12-25); about 16 min on 2 cores"]
 fn regular_waves_decay_at_h_over_dx_10() {
     assert_met(decay_guard_missed(&regular_run(0.01)).into_iter().collect());
 }
 
 /// The decay guard at H/dx = 20 (dx = 0.005 m, 182,000 fluid particles): 4 × the particles and 2 × the steps of
-/// the H/dx = 10 run, so some 9–10 h on 2 cores (8 × its 66–80 min); not run here yet.
+/// the H/dx = 10 run, so some 2 h on 2 cores (8 × its 16 min with the leapfrog); not run here yet.
 #[test]
-#[ignore = "about 9–10 h on 2 cores (estimated: 8 × the H/dx = 10 run); never run"]
+#[ignore = "about 2 h on 2 cores (estimated: 8 × the H/dx = 10 run); never run"]
 fn regular_waves_decay_at_h_over_dx_20() {
     assert_met(
         decay_guard_missed(&regular_run(0.005))
