@@ -530,8 +530,9 @@ fn irregular_missed(label: &str, scene: &Scene, window_s: (f64, f64)) -> Vec<Str
 /// fell to 0.737 / 0.761 / 0.790. By band (docs/validation.md, "Where the irregular waves' height misses lie"):
 /// at dx = 0.02 m about half the missing variance is the energetic band's (gain 0.95 → 0.92 from 3 to 5 m) and
 /// half the waves' above 1.3 f_p (gain 0.72–0.79); at dx = 0.01 m those shorter waves keep more of their height
-/// but arrive 0.18 s early at every gauge, about a quarter of their period, which is the correlation's fall (not
-/// yet explained: made at or near the paddle, since the lead does not grow along the flume). Linear theory's own H_m0 over
+/// but arrive 0.18 s early at every gauge, about a quarter of their period, at coherence 0.84–0.87: that is the
+/// correlation's fall (not yet explained: made at or near the paddle, since the lead does not grow along the
+/// flume). Linear theory's own H_m0 over
 /// the window is 0.047 m, not the spectrum's 0.06 m: fifteen seconds of 64 components spaced 1/30.7 s apart
 /// are not the whole sea, which is why the comparison is phase by phase, not with H_s.
 /// Run: `cargo test --test validation -- --ignored jonswap_sea --nocapture`.
