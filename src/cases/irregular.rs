@@ -210,17 +210,18 @@ fn std_dev(v: &[f64]) -> f64 {
 
 /// The comparison of `sim` with `lin` (equal lengths, sampled every `dt_s`) in the bands of [`BAND_EDGES`]
 /// about linear theory's peak frequency (its periodogram's largest bin in the peak region found by smoothing over
-/// five bins). Both records lose
-/// their means; neither is tapered, as both are cut by the same window and leak alike.
+/// five bins). Both records lose their means; neither is tapered, as both are cut by the same window and leak
+/// alike.
 pub fn bands(sim: &[f64], lin: &[f64], dt_s: f64) -> Vec<IrregularBand> {
     let n = sim.len().min(lin.len());
     if n < 8 {
         return vec![];
     }
+    let forward = FftPlanner::new().plan_fft_forward(n);
     let transform = |v: &[f64]| {
         let m = mean(&v[..n]);
         let mut z: Vec<Complex64> = v[..n].iter().map(|&x| Complex64::new(x - m, 0.0)).collect();
-        FftPlanner::new().plan_fft_forward(n).process(&mut z);
+        forward.process(&mut z);
         z
     };
     let (s, l) = (transform(sim), transform(lin));
