@@ -122,7 +122,7 @@ mod avx2 {
                 (field::P_OVER_RHO2, pr2),
                 (field::INV_RHO, irho),
             ] {
-                _mm256_storeu_pd(b[k].as_mut_ptr().add(q), v);
+                put(&mut b[k], q, v);
             }
             if renorm {
                 // grad as 8 f32: [g0x, g0y, g1x, g1y, g2x, g2y, g3x, g3y] → x's in the low half, y's in the high.
@@ -132,8 +132,8 @@ mod avx2 {
                 );
                 let gx = _mm256_cvtps_pd(_mm256_castps256_ps128(g));
                 let gy = _mm256_cvtps_pd(_mm256_extractf128_ps::<1>(g));
-                _mm256_storeu_pd(b[field::GRAD_RHO_X].as_mut_ptr().add(q), gx);
-                _mm256_storeu_pd(b[field::GRAD_RHO_Y].as_mut_ptr().add(q), gy);
+                put(&mut b[field::GRAD_RHO_X], q, gx);
+                put(&mut b[field::GRAD_RHO_Y], q, gy);
             }
         }
     }
@@ -152,14 +152,27 @@ mod avx2 {
         );
         for q in (0..LANES).step_by(4) {
             // u32 → f64: flip the sign bit, convert as i32 (j − 2³¹), add 2³¹ back.
-            let j = _mm_loadu_si128(chunk.as_ptr().add(q) as *const __m128i);
+            // A plain read, as in `put`: `_mm_loadu_si128` is `ptr::read_unaligned`, bounced through the stack.
+            let j: __m128i = std::mem::transmute(*(chunk.as_ptr().add(q) as *const [u32; 4]));
             let j = _mm_xor_si128(j, _mm_set1_epi32(i32::MIN));
             let j = _mm256_add_pd(_mm256_cvtepi32_pd(j), _mm256_set1_pd(2147483648.0));
             let fluid = _mm256_and_pd(_mm256_cmp_pd::<_CMP_GE_OQ>(j, nb), one);
             let rep = _mm256_and_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(j, nr), one);
-            _mm256_storeu_pd(b[field::FLUID].as_mut_ptr().add(q), fluid);
-            _mm256_storeu_pd(b[field::REPULSIVE].as_mut_ptr().add(q), rep);
+            put(&mut b[field::FLUID], q, fluid);
+            put(&mut b[field::REPULSIVE], q, rep);
         }
+    }
+
+    /// `v` into `row[q..q + 4]` by a plain store. `_mm256_storeu_pd` is `ptr::write_unaligned`, which a debug
+    /// build (the dev profile, the README's) checks through `copy_nonoverlapping` from a stack copy of `v`: a
+    /// store and a reload more per row and chunk, about 4 % of the force stage (measured on the regular waves).
+    ///
+    /// # Safety
+    /// `q + 4 <= LANES`.
+    #[inline(always)]
+    unsafe fn put(row: &mut [f64; LANES], q: usize, v: __m256d) {
+        debug_assert!(q + 4 <= LANES);
+        *(row.as_mut_ptr().add(q) as *mut [f64; 4]) = std::mem::transmute::<__m256d, [f64; 4]>(v);
     }
 
     /// Rows r0…r3 of a 4 × 4 matrix of doubles to its columns.

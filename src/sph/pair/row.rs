@@ -416,10 +416,13 @@ fn row_sum<
     let mut acc = [[0.0f64; LANES]; 4];
     // Particle shifting's M (xx, xy, yy) and ∇C (x, y), when folded: V_b F r_ab over every neighbour.
     let mut shift = [[0.0f64; LANES]; 5];
+    // One array per field (see `gather`: whole cache lines transposed where AVX2 is present), zeroed once a row,
+    // not once a chunk: the gather writes every lane of every row that this loop reads (the density-gradient
+    // rows only when they are read), so no value carries from one chunk to the next.
+    let mut b: Lanes = [[0.0f64; LANES]; field::COUNT];
     for chunk in row.chunks(LANES) {
-        // One array per field (see `gather`: whole cache lines transposed where AVX2 is present). Padding lanes
-        // hold particle a itself with no kind: dx = dy = 0 makes every one of their terms exactly zero.
-        let mut b: Lanes = [[0.0f64; LANES]; field::COUNT];
+        // Padding lanes hold particle a itself with no kind: dx = dy = 0 makes every one of their terms exactly
+        // zero.
         gather::gather(
             a,
             chunk,
