@@ -559,19 +559,21 @@ fn jonswap_sea_height_and_phase_match_linear_theory() {
 /// cycles of 0.8–1.6 s over the first 5 s, d = 0.65 m, dx = 0.02 m, 16 m flume), at its six gauges 7.5–10.5 m
 /// from the paddle, over the whole 20 s record, while the group passes (the targets: [`irregular_missed`]).
 /// Measured 2026-12-25 on 2 threads, H_m0 against linear theory's and the correlation at 7.5 … 10.5 m, with the
-/// scene's methods (the leapfrog at CFL 0.5, α = 0, particle shifting A = 4, Adami walls; about 330 s):
-/// **−6.5 / −6.8 / −7.6 / −7.7 / −8.5 / −9.0 %** (missed), 0.893 / 0.887 / 0.883 / 0.882 / 0.875 / 0.869 (missed).
-/// With the scene's former methods (the symplectic scheme at CFL 0.2, α = 0.01, continuity walls; 1,201 s):
+/// scene's methods (the leapfrog at CFL 0.5, α = 0, particle shifting A = 4, Adami walls, Wendland C2 at
+/// h = 2.4 dx; 742 s beside a niced run, about 6 min alone): **−4.1 / −4.4 / −4.7 / −4.5 / −5.3 / −5.7 %** (met at
+/// the four near gauges), 0.909 / 0.904 / 0.896 / 0.891 / 0.887 / 0.879 (met at the two near ones). At h = 2 dx
+/// (the scene until then): −6.5 / −6.8 / −7.6 / −7.7 / −8.5 / −9.0 %, 0.893 / 0.887 / 0.883 / 0.882 / 0.875 /
+/// 0.869. With the scene's former methods (the symplectic scheme at CFL 0.2, α = 0.01, continuity walls; 1,201 s):
 /// −18.1 / −19.0 / −20.1 / −21.0 / −22.1 / −23.5 %, 0.909 / 0.906 / 0.901 / 0.899 / 0.893 / 0.886. The group's
 /// shortest cycle (0.8 s, H ≈ 0.08 m by linear theory, H/L ≈ 0.08) is steep, and linear theory leaves its own
 /// nonlinearity out. By band (`cases::IrregularBand`, 2026-12-25, the scene's methods): the miss is in the
 /// energetic band, not the short waves. At 0.59–1.10 Hz (81 % of the variance) the gain is 0.937 at 7.5 m and
 /// 0.909 at 10.5 m, and the band arrives 0.075–0.090 s early (its celerity about 1.5–2 % above linear
 /// dispersion's, as the regular wave's +1.3 %; a lead of 0.08 s at 0.85 Hz alone makes the correlation cos 0.43
-/// = 0.91). At 1.10–1.70 Hz (3 % of the variance) the gain is 0.68–0.76.
+/// = 0.91). At 1.10–1.70 Hz (3 % of the variance) the gain is 0.68–0.76. (These bands are of the h = 2 dx run.)
 /// Run: `cargo test --test validation -- --ignored irregular_cycles --nocapture`.
 #[test]
-#[ignore = "missed: H_m0 −6.5 … −9.0 % of linear theory (target ±5 %), correlation 0.87–0.89 (≥ 0.9), 2026-12-25; about 6 min on 2 threads"]
+#[ignore = "missed: H_m0 −4.1 … −5.7 % of linear theory (target ±5 %: the two far gauges miss), correlation 0.88–0.91 (≥ 0.9: four gauges miss), 2026-12-25; about 6 min on 2 threads"]
 fn irregular_cycles_height_and_phase_match_linear_theory() {
     let scene = shipped("irregular_zheng2012.toml", &["run.end_time_s=20.0"]);
     assert_met(irregular_missed(

@@ -176,10 +176,11 @@ pub fn paddle_signal_cell(
     let sets = vec![
         "sph.dx_m=0.04".to_string(),
         "tank.length_m=4.2".into(),
-        // dx = 0.04 m needs 0.2 m behind the paddle for its wall lines, plus the backward stroke.
-        "paddle.x_rest_m=0.32".into(),
-        "fluid.0.x_m=0.32".into(),
-        "fluid.0.width_m=3.88".into(),
+        // dx = 0.04 m needs 0.24 m behind the paddle for the scene's five wall lines, plus the backward stroke
+        // (0.09 m at amplitude × 1.5).
+        "paddle.x_rest_m=0.36".into(),
+        "fluid.0.x_m=0.36".into(),
+        "fluid.0.width_m=3.84".into(),
         "sponge={x_start_m=2.7,x_end_m=4.2,strength_per_s=10.0}".into(),
         "run.end_time_s=5.5".into(),
         "paddle.allow_discontinuous=true".into(),

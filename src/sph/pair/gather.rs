@@ -11,10 +11,31 @@
 
 use super::state::{field, Lanes, PairState, LANES};
 
+/// Whether the CPU has AVX2, detected at run time: only [`Simd::detect`] makes one, so a `Simd` that says so is
+/// proof for the transposed gather. Detected once a row, not once a chunk (the detection's cached test was 2 % of
+/// a profile of the force pass).
+#[derive(Clone, Copy, Debug)]
+pub struct Simd {
+    avx2: bool,
+}
+
+impl Simd {
+    #[inline(always)]
+    pub fn detect() -> Simd {
+        #[cfg(target_arch = "x86_64")]
+        let avx2 = std::arch::is_x86_feature_detected!("avx2");
+        #[cfg(not(target_arch = "x86_64"))]
+        let avx2 = false;
+        Simd { avx2 }
+    }
+}
+
 /// Fill `b` from the states of `chunk`'s neighbours (`state(j)`); padding lanes (beyond the chunk) hold `a` with
 /// both flags zero. `renorm`: also the density gradients (else those rows are left as they are).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)] // one per input of the gather; grouping them would only rename them
 pub fn gather<'s, S: Fn(usize) -> &'s PairState>(
+    simd: Simd,
     a: &PairState,
     chunk: &[u32],
     state: &S,
@@ -25,12 +46,12 @@ pub fn gather<'s, S: Fn(usize) -> &'s PairState>(
 ) {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if simd.avx2 {
             let mut s = [a as *const PairState; LANES];
             for (p, &j) in s.iter_mut().zip(chunk) {
                 *p = state(j as usize);
             }
-            // SAFETY: AVX2 is present (checked above). Every pointer in `s` is to a live `PairState` (`a`, or one
+            // SAFETY: AVX2 is present (`simd` says so, and only run-time detection makes one). Every pointer in `s` is to a live `PairState` (`a`, or one
             // `state` lends for this call), 64-byte aligned by its type, so the two aligned 32-byte loads of each
             // line stay inside it; `avx2::flags` reads `LANES` indices only when the chunk holds that many.
             unsafe {
@@ -165,7 +186,8 @@ mod avx2 {
 
     /// `v` into `row[q..q + 4]` by a plain store. `_mm256_storeu_pd` is `ptr::write_unaligned`, which a debug
     /// build (the dev profile, the README's) checks through `copy_nonoverlapping` from a stack copy of `v`: a
-    /// store and a reload more per row and chunk, about 4 % of the force stage (measured on the regular waves).
+    /// store and a reload more per row and chunk (with the two changes beside it, 11–16 % of the force stage:
+    /// BENCHMARKS.md).
     ///
     /// # Safety
     /// `q + 4 <= LANES`.
@@ -231,6 +253,7 @@ mod tests {
                     [[f64::NAN; LANES]; field::COUNT],
                 );
                 gather(
+                    Simd::detect(),
                     &a,
                     &chunk,
                     &state,

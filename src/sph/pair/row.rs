@@ -420,10 +420,12 @@ fn row_sum<
     // not once a chunk: the gather writes every lane of every row that this loop reads (the density-gradient
     // rows only when they are read), so no value carries from one chunk to the next.
     let mut b: Lanes = [[0.0f64; LANES]; field::COUNT];
+    let simd = gather::Simd::detect();
     for chunk in row.chunks(LANES) {
         // Padding lanes hold particle a itself with no kind: dx = dy = 0 makes every one of their terms exactly
         // zero.
         gather::gather(
+            simd,
             a,
             chunk,
             state,
