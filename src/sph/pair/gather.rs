@@ -51,9 +51,10 @@ pub fn gather<'s, S: Fn(usize) -> &'s PairState>(
             for (p, &j) in s.iter_mut().zip(chunk) {
                 *p = state(j as usize);
             }
-            // SAFETY: AVX2 is present (`simd` says so, and only run-time detection makes one). Every pointer in `s` is to a live `PairState` (`a`, or one
-            // `state` lends for this call), 64-byte aligned by its type, so the two aligned 32-byte loads of each
-            // line stay inside it; `avx2::flags` reads `LANES` indices only when the chunk holds that many.
+            // SAFETY: AVX2 is present (`simd` says so, and only run-time detection makes one). Every pointer in
+            // `s` is to a live `PairState` (`a`, or one `state` lends for this call), 64-byte aligned by its type,
+            // so the two aligned 32-byte loads of each line stay inside it; `avx2::flags` reads `LANES` indices
+            // only when the chunk holds that many.
             unsafe {
                 avx2::transpose(&s, b, renorm);
                 if chunk.len() == LANES {
